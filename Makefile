@@ -50,11 +50,13 @@ test-unit: build
 test-scenario: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -L scenario
 
-# Google Benchmark suite (tests/bench), Release, results in $(BUILD_DIR)/bench.json.
+# Google Benchmark suite (tests/bench), Release, five repetitions of each benchmark (their
+# median is what README "Performance" quotes), results in $(BUILD_DIR)/bench.json.
 bench: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DNSQ_BUILD_BENCHMARKS=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target nsq_bench
-	$(BUILD_DIR)/tests/bench/nsq_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
+	$(BUILD_DIR)/tests/bench/nsq_bench --benchmark_repetitions=5 --benchmark_display_aggregates_only=true \
+	  --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

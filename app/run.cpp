@@ -3,15 +3,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <sstream>
 
+#include "app/closed_loop.hpp"
 #include "app/json_util.hpp"
-#include "app/world.hpp"
-#include "collision/convex_hull.hpp"
 #include "collision/scene.hpp"
 #include "core/avoidance_controller.hpp"
 #include "core/kinematics.hpp"
@@ -21,31 +22,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The obstacle's mesh as both engines should see it: its hull when the scenario says it is
-// convex, else as loaded (FCL then classifies and, if need be, decomposes it).
-collision::TriangleMesh effective_mesh(const ObstacleSpec& obstacle) {
-  if (!obstacle.convex.value_or(false) || collision::is_convex(obstacle.mesh)) {
-    return obstacle.mesh;
-  }
-  const collision::ConvexHull hull = collision::convex_hull(obstacle.mesh.vertices);
-  collision::TriangleMesh mesh;
-  mesh.source = obstacle.mesh.source + " (convex hull)";
-  mesh.vertices = hull.vertices;
-  mesh.triangles = hull.triangles;
-  return mesh;
-}
-
-Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
-  Eigen::Isometry3d pose = obstacle.pose;
-  pose.translation() = obstacle.motion.position(t, obstacle.pose.translation());
-  return pose;
-}
-
-// Fixed-format numbers so that reruns give identical bytes.
+// Fixed-format numbers so that reruns give identical bytes. std::to_chars with a precision
+// writes what printf's "%.9g" would (C locale), without printf's cost (a tenth of a tick).
 void put(std::string& row, double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, ",%.9g", value);
-  row += text;
+  char text[32] = {','};
+  const std::to_chars_result end =
+      std::to_chars(text + 1, text + sizeof text, value, std::chars_format::general, 9);
+  row.append(text, end.ptr);
 }
 
 }  // namespace
@@ -112,57 +95,29 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
       {"sign_band", c.projection.sign_band},
       {"q0", vector_json(scenario.robot.q0)},
   };
+  // Wall-clock measurements last: everything above is reproducible to the byte.
+  doc["wall_time_s"] = s.wall_time_s;
+  doc["realtime_factor"] = s.realtime_factor;
   return doc;
 }
 
 RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunOptions& options) {
   const core::Model& model = scenario.model;
   const int n = model.nq();
-  const int ee = model.link_index(scenario.robot.ee);
   const double dt = scenario.simulation.dt;
   const long steps = std::lround(scenario.simulation.duration / dt);
   const long log_every = std::max(1L, std::lround(1.0 / (scenario.simulation.log_rate * dt)));
 
-  // The plant.
-  WorldOptions world_options;
-  world_options.time_step = dt;
-  world_options.gravity = scenario.simulation.gravity;
-  world_options.joint_limits = scenario.simulation.joint_limits;
-  World world(model, world_options);
-  std::vector<collision::Shape> shapes;
-  for (const ObstacleSpec& obstacle : scenario.obstacles) {
-    collision::TriangleMesh mesh = effective_mesh(obstacle);
-    world.add_obstacle(mesh, obstacle_pose(obstacle, 0.0), collision::is_convex(mesh));
-    shapes.push_back(collision::Shape::from_mesh(std::move(mesh)));
-  }
-  world.set_state(scenario.robot.q0, scenario.robot.v0);
-
-  // The sensor: distances from FCL, on link poses of the controller's model at the measured q.
-  const collision::Scene scene(model, shapes);
-  collision::SceneData scene_data(scene);
-  collision::QueryOptions query;
-  query.cutoff = scenario.controller.field.rho0;
-  collision::QueryOptions full_query;
-  full_query.cutoff = std::numeric_limits<double>::infinity();
-  core::Data sensor(model);
-  std::vector<Eigen::Isometry3d> link_poses(model.links.size());
-  std::vector<Eigen::Isometry3d> obstacle_poses(scenario.obstacles.size());
-  std::vector<core::LinkProximity> proximities;
-  proximities.reserve(scene.link_count() * std::max<size_t>(1, scenario.obstacles.size()));
-  std::vector<bool> field_acts_on(model.links.size(), false);
-  for (int link : scenario.avoidance.links)
-    field_acts_on[link] = true;
-
-  // The controller.
-  core::ControllerOptions controller = scenario.controller;
-  controller.mode = mode;
-  core::ControllerData control(model);
-  control.active.reserve(proximities.capacity());
-  core::hold_current_pose(model, ee, control, scenario.robot.q0);
+  // The plant, the sensor and the controller.
+  ClosedLoop loop(scenario, mode);
+  const collision::Scene& scene = loop.scene();
+  const collision::SceneData& scene_data = loop.scene_data();
+  const core::ControllerData& control = loop.control();
 
   // The time series: a header, then one row per logged sample.
   std::string csv;
   const bool write = !options.out_dir.empty();
+  size_t row_bound = 0;  // longest possible row: 17 characters a number (",%.9g") and "\n"
   {
     std::string header = "t";
     for (int i = 0; i < n; ++i)
@@ -180,6 +135,7 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
       header += ",tau_avoid" + std::to_string(i + 1);
     header += ",contacts,saturated\n";
     csv = header;
+    row_bound = 17 * (std::count(header.begin(), header.end(), ',') + 1) + 1;
   }
 
   RunSummary summary;
@@ -193,46 +149,30 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   long zone_steps = 0;
   double zone_entered = 0.0, last_exit = 0.0;
 
-  Eigen::VectorXd q(n), v(n);
+  // Logging only appends to reserved strings: a tick allocates nothing (tick_allocation_test).
+  const long samples = (steps + log_every - 1) / log_every;
   std::string row;
+  if (write) {
+    row.reserve(row_bound);
+    csv.reserve(csv.size() + static_cast<size_t>(samples) * row_bound);
+  }
+  const auto started = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
-    // 1. State and obstacle poses.
-    world.read_state(q, v);
-    for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
-      obstacle_poses[o] = obstacle_pose(scenario.obstacles[o], t);
-      world.set_obstacle_pose(static_cast<int>(o), obstacle_poses[o]);
-    }
-    // 2–3. Link poses and the scene query; the full query on logged samples gives every
-    // link's clearance, the cut-off one the field's input.
-    core::forward_kinematics(model, sensor, q);
-    for (size_t l = 0; l < model.links.size(); ++l) {
-      link_poses[l] = core::link_pose(model, sensor, static_cast<int>(l));
-    }
+    // One tick; the query on logged samples computes every pair, giving every link's
+    // clearance, the cut-off one the field's input.
     const bool sample = k % log_every == 0;
     const bool log_now = write && sample;
-    collision::compute_distances(scene, scene_data, link_poses, obstacle_poses,
-                                 sample ? full_query : query);
-    proximities.clear();
-    double clearance = std::numeric_limits<double>::infinity();
-    for (const collision::LinkObstacleDistance& pair : scene_data.pairs) {
-      if (!pair.computed) continue;
-      clearance = std::min(clearance, pair.distance);
-      if (!field_acts_on[pair.link] || !(pair.distance < rho0)) continue;
-      proximities.push_back({pair.link, pair.obstacle, pair.distance, pair.p_link_W,
-                             pair.p_obstacle_W, pair.normal_W});
-    }
-    // 4–5. Control.
-    core::compute_control(model, ee, controller, control, q, v, proximities);
-    // 6. Step.
-    world.step(control.tau);
+    loop.tick(sample);
+    const Eigen::VectorXd& q = loop.q();
+    const double clearance = loop.clearance();
 
     // Metrics.
-    const int contacts = static_cast<int>(world.contacts().size());
+    const int contacts = static_cast<int>(loop.contacts().size());
     if (contacts > 0) {
       ++summary.contact_steps;
       if (summary.first_contact_link.empty()) {
-        summary.first_contact_link = model.links[world.contacts().front().link].name;
+        summary.first_contact_link = model.links[loop.contacts().front().link].name;
       }
     }
     if (control.saturated) ++summary.saturated_steps;
@@ -268,8 +208,7 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
     if (log_now) {
       row.clear();
       char time[32];
-      std::snprintf(time, sizeof time, "%.6f", t);
-      row += time;
+      row.append(time, std::to_chars(time, time + sizeof time, t, std::chars_format::fixed, 6).ptr);
       for (int i = 0; i < n; ++i)
         put(row, q[i]);
       for (int i = 0; i < 3; ++i)
@@ -304,6 +243,9 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
       csv += row;
     }
   }
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  summary.realtime_factor = summary.duration_s / summary.wall_time_s;
   summary.time_in_zone_s = zone_steps * dt;
   if (!ever_in_zone) {
     summary.recovery_time_s = 0.0;
@@ -376,6 +318,8 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
       {"min quality Q", [&](const RunSummary& s) { return optional(s.min_quality, "%.5f"); }},
       {"angle F/V at start [deg]",
        [&](const RunSummary& s) { return optional(s.avoidance_start_angle_deg, "%.1f"); }},
+      {"wall time [s]", [&](const RunSummary& s) { return number(s.wall_time_s, "%.3f"); }},
+      {"realtime factor", [&](const RunSummary& s) { return number(s.realtime_factor, "%.1f"); }},
   };
   std::ostringstream out;
   char cell[64];

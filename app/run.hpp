@@ -33,10 +33,15 @@ struct RunSummary {
   std::optional<double> avoidance_start_angle_deg;
   std::optional<double> avoidance_start_time_s;  ///< s, when a link first came within ρ_0
   std::string first_contact_link;                ///< empty when nothing touched
+  /// Wall-clock time of the run loop (the ticks, their metrics and logging; not loading or
+  /// writing files), s. The only values of a run that are not reproducible.
+  double wall_time_s = 0.0;
+  double realtime_factor = 0.0;  ///< simulated seconds per wall-clock second of the run loop
 };
 
 /// The summary as JSON: the documented keys first, then what makes it reproducible (scenario
-/// file, content hash, resolved parameters, nsq version).
+/// file, content hash, resolved parameters, nsq version), then the wall-clock measurements
+/// (wall_time_s, realtime_factor).
 nlohmann::ordered_json summary_json(const RunSummary& summary, const Scenario& scenario);
 
 struct RunOptions {

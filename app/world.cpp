@@ -121,6 +121,21 @@ std::unique_ptr<btCollisionShape> make_shape(const core::CollisionGeometry& geom
   return shape;
 }
 
+// Counts the broadphase pairs Bullet creates (its pair cache calls the "ghost" callback for
+// each pair it adds, and only then).
+class PairCounter : public btOverlappingPairCallback {
+ public:
+  btBroadphasePair* addOverlappingPair(btBroadphaseProxy*, btBroadphaseProxy*) override {
+    ++created;
+    return nullptr;
+  }
+  void* removeOverlappingPair(btBroadphaseProxy*, btBroadphaseProxy*, btDispatcher*) override {
+    return nullptr;
+  }
+  void removeOverlappingPairsContainingProxy(btBroadphaseProxy*, btDispatcher*) override {}
+  long created = 0;
+};
+
 }  // namespace
 
 struct World::Impl {
@@ -154,6 +169,7 @@ struct World::Impl {
 
   btDefaultCollisionConfiguration collision_configuration;
   btCollisionDispatcher dispatcher{&collision_configuration};
+  PairCounter pair_counter;  // outlives the broadphase that calls it
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
@@ -322,6 +338,7 @@ World::World(const core::Model& model, const WorldOptions& options)
     throw std::invalid_argument("WorldOptions::time_step must be positive, got " +
                                 std::to_string(options.time_step));
   }
+  s.broadphase.getOverlappingPairCache()->setInternalGhostPairCallback(&s.pair_counter);
   s.world = std::make_unique<btMultiBodyDynamicsWorld>(&s.dispatcher, &s.broadphase, &s.solver,
                                                        &s.collision_configuration);
   s.world->setGravity(to_bt(options.gravity));
@@ -439,6 +456,10 @@ void World::step(const Eigen::Ref<const Eigen::VectorXd>& tau) {
 
 const std::vector<Contact>& World::contacts() const {
   return impl_->contacts;
+}
+
+long World::pairs_created() const {
+  return impl_->pair_counter.created;
 }
 
 double World::time() const {

@@ -58,6 +58,11 @@ class World {
   void step(const Eigen::Ref<const Eigen::VectorXd>& tau);
 
   const std::vector<Contact>& contacts() const;
+  /// Broadphase pairs Bullet has created since construction: a collider's and an obstacle's
+  /// bounding boxes (with Bullet's margins) started to overlap. Bullet allocates each new
+  /// pair's collision algorithm, the only allocations of a step after the first one
+  /// (tests/app/tick_allocation_test.cpp).
+  long pairs_created() const;
   double time() const;  ///< s since construction
   const WorldOptions& options() const;
 

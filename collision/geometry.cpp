@@ -40,6 +40,10 @@ struct Part {
   std::vector<int> adjacency_offset;
   std::vector<int> adjacency;
   std::array<int, 6> seeds{};
+  // For hulls with more than kSeedMapMinVertices vertices: a cube map of directions (6 faces
+  // of kSeedGrid × kSeedGrid cells) holding the vertex extreme along each cell's centre
+  // direction, so that the walk starts next to its end (seed_cell() indexes it).
+  std::vector<int> seed_map;
   // The FCL shapes: the whole part (fcl::distance path, BVH) and the cores of the fast path.
   std::shared_ptr<fcl::CollisionGeometryd> fcl_shape;
   std::shared_ptr<fcl::Sphered> fcl_point;
@@ -84,9 +88,42 @@ Eigen::Vector3d to_eigen(const ccd_vec3_t& v) {
   return {v.v[0], v.v[1], v.v[2]};
 }
 
+// Cube-map resolution of Part::seed_map, and the hull size from which it pays: a 642-vertex
+// sphere hull's walk from the six axis seeds takes ~10 steps of ~6 neighbours, from the map
+// one or two (BM_SceneQuery: 52k → see README "Performance"); small hulls walk little anyway.
+constexpr int kSeedGrid = 8;
+constexpr int kSeedMapMinVertices = 64;
+
+// The cube-map cell of direction d (part frame), or −1 when d has no largest component (zero
+// or not finite).
+int seed_cell(const Eigen::Vector3d& d) {
+  const Eigen::Vector3d a = d.cwiseAbs();
+  const int axis = a.x() >= a.y() ? (a.x() >= a.z() ? 0 : 2) : (a.y() >= a.z() ? 1 : 2);
+  const double m = a[axis];
+  if (!(m > 0) || !std::isfinite(m)) return -1;
+  const auto cell = [m](double c) {
+    return std::clamp(static_cast<int>((c / m + 1.0) * (0.5 * kSeedGrid)), 0, kSeedGrid - 1);
+  };
+  const int face = 2 * axis + (d[axis] > 0 ? 1 : 0);
+  return (face * kSeedGrid + cell(d[(axis + 1) % 3])) * kSeedGrid + cell(d[(axis + 2) % 3]);
+}
+
+// The centre direction of cube-map cell `index` (the inverse of seed_cell).
+Eigen::Vector3d seed_direction(int index) {
+  const int v = index % kSeedGrid, u = (index / kSeedGrid) % kSeedGrid;
+  const int face = index / (kSeedGrid * kSeedGrid), axis = face / 2;
+  Eigen::Vector3d d;
+  d[axis] = face % 2 == 1 ? 1.0 : -1.0;
+  d[(axis + 1) % 3] = (u + 0.5) * (2.0 / kSeedGrid) - 1.0;
+  d[(axis + 2) % 3] = (v + 0.5) * (2.0 / kSeedGrid) - 1.0;
+  return d;
+}
+
 // libccd support object of a convex part at a pose: hill climbing over the hull's vertex
-// adjacency from the best of six axis-extreme seeds. fcl::Convex::findExtremeVertex does the
-// same walk but allocates its visited list on every call.
+// adjacency from the seed-map vertex of the direction's cell (or the best of six axis-extreme
+// seeds). On a convex polytope the walk ends at a global maximum wherever it starts; the seed
+// only shortens it. fcl::Convex::findExtremeVertex does the same walk but allocates its
+// visited list on every call.
 struct ConvexSupport {
   const Part* part;
   Eigen::Matrix3d R;  // part frame → world
@@ -97,9 +134,10 @@ void support_convex(const void* object, const ccd_vec3_t* direction, ccd_vec3_t*
   const ConvexSupport& s = *static_cast<const ConvexSupport*>(object);
   const Part& part = *s.part;
   const Eigen::Vector3d d = s.R.transpose() * to_eigen(*direction);
-  int best = part.seeds[0];
+  const int cell = part.seed_map.empty() ? -1 : seed_cell(d);
+  int best = cell >= 0 ? part.seed_map[cell] : part.seeds[0];
   double best_value = d.dot(part.vertices[best]);
-  for (int k = 1; k < 6; ++k) {
+  for (int k = 0; cell < 0 && k < 6; ++k) {
     const double value = d.dot(part.vertices[part.seeds[k]]);
     if (value > best_value) best_value = value, best = part.seeds[k];
   }
@@ -482,6 +520,16 @@ Part convex_part(const ConvexHull& hull) {
     }
     part.seeds[2 * axis] = lo;
     part.seeds[2 * axis + 1] = hi;
+  }
+  if (n > kSeedMapMinVertices) {
+    part.seed_map.resize(6 * kSeedGrid * kSeedGrid);
+    for (int cell = 0; cell < static_cast<int>(part.seed_map.size()); ++cell) {
+      const Eigen::Vector3d d = seed_direction(cell);
+      int best = 0;
+      for (int i = 1; i < n; ++i)
+        if (d.dot(hull.vertices[i]) > d.dot(hull.vertices[best])) best = i;
+      part.seed_map[cell] = best;
+    }
   }
   auto vertices =
       std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());

@@ -14,9 +14,22 @@ namespace {
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-// Λ = (J A⁻¹ Jᵀ)⁻¹ through its eigen-decomposition; directions whose eigenvalue of Λ⁻¹ is
-// negligible (a singular primary task) get no inertia rather than an unbounded one.
+// Λ = (J A⁻¹ Jᵀ)⁻¹; directions whose eigenvalue of Λ⁻¹ is negligible (below `tolerance`
+// times the largest: a singular primary task) get no inertia rather than an unbounded one.
 Matrix6 task_inertia(const Matrix6& inverse, double tolerance) {
+  // Cholesky first: with Λ⁻¹ = L Lᵀ, λ_max(Λ⁻¹) ≤ trace(Λ⁻¹) and λ_min(Λ⁻¹) ≥ 1/trace(Λ)
+  // = 1/‖L⁻¹‖²_F, so when 1/‖L⁻¹‖²_F > tolerance · trace(Λ⁻¹) no eigenvalue is negligible and
+  // Λ is the plain inverse (a tenth of the cost of the eigen-decomposition).
+  const Eigen::LLT<Matrix6> llt(inverse);
+  if (llt.info() == Eigen::Success) {
+    Matrix6 l_inverse = Matrix6::Identity();
+    llt.matrixL().solveInPlace(l_inverse);
+    if (1.0 / l_inverse.squaredNorm() > tolerance * inverse.trace()) {
+      Matrix6 lambda;
+      lambda.noalias() = l_inverse.transpose() * l_inverse;
+      return lambda;
+    }
+  }
   const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(inverse);
   const Vector6& values = eigen.eigenvalues();
   const double floor = tolerance * std::max(values.maxCoeff(), 0.0);
@@ -56,7 +69,7 @@ ControllerData::ControllerData(const Model& model)
       tau_avoidance(Eigen::VectorXd::Zero(model.nq())),
       j_p(6, model.nq()),
       j_s(3, model.nq()),
-      a_inv_jt(model.nq(), 6),
+      weighted_jt(model.nq(), 6),
       tau_null(model.nq()),
       tau_secondary(model.nq()),
       v_task(6),
@@ -74,11 +87,16 @@ void compute_control(const Model& model, int ee, const ControllerOptions& option
                      ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& v,
                      const std::vector<LinkProximity>& proximities) {
+  forward_kinematics(model, data.dynamics, q);
+  compute_control_at_kinematics(model, ee, options, data, v, proximities);
+}
+
+void compute_control_at_kinematics(const Model& model, int ee, const ControllerOptions& options,
+                                   ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                   const std::vector<LinkProximity>& proximities) {
   Data& d = data.dynamics;
-  forward_kinematics(model, d, q);
   const Eigen::MatrixXd& a = compute_mass_matrix(model, d);
-  const Eigen::VectorXd& g = compute_gravity(model, d, options.gravity);
-  const Eigen::VectorXd& h = compute_coriolis(model, d, v);
+  const Eigen::VectorXd& h_plus_g = compute_nonlinear_effects(model, d, v, options.gravity);
   link_jacobian(model, d, ee, data.j_p);
 
   // Primary task: operational-space PD on the 6-D pose error.
@@ -93,12 +111,14 @@ void compute_control(const Model& model, int ee, const ControllerOptions& option
   command.tail<3>() = options.kp_orientation * rotation.angle() * rotation.axis() -
                       options.kd_orientation * data.v_task.tail<3>();
   data.llt.compute(a);
-  data.a_inv_jt = data.llt.solve(data.j_p.transpose());
+  data.weighted_jt = data.j_p.transpose();
+  for (int c = 0; c < 6; ++c)  // column by column: Eigen's blocked solve costs more at 7×6
+    data.llt.matrixL().solveInPlace(data.weighted_jt.col(c));
   Matrix6 lambda_inverse;
-  lambda_inverse.noalias() = data.j_p * data.a_inv_jt;
+  lambda_inverse.noalias() = data.weighted_jt.transpose() * data.weighted_jt;
   const Vector6 task_force = task_inertia(lambda_inverse, options.task_inertia_tolerance) * command;
   data.tau.noalias() = data.j_p.transpose() * task_force;
-  data.tau += h + g;
+  data.tau += h_plus_g;
 
   // Null space: joint damping plus one term per link-obstacle pair within ρ_0.
   data.projector = nullspace_projector(options.projector, data.j_p, a, options.projector_options);

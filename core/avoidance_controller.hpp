@@ -99,7 +99,8 @@ struct ControllerData {
   std::vector<LinkAvoidance> active;  ///< pairs within ρ_0 (capacity reserved)
   NullSpaceProjector projector;       ///< the last tick's projector
   // Scratch.
-  Eigen::MatrixXd j_p, j_s, a_inv_jt;
+  Eigen::MatrixXd j_p, j_s;
+  Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
   Eigen::VectorXd tau_null, tau_secondary, v_task;
   Eigen::LLT<Eigen::MatrixXd> llt;
 };
@@ -116,5 +117,12 @@ void compute_control(const Model& model, int ee, const ControllerOptions& option
                      ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& v,
                      const std::vector<LinkProximity>& proximities);
+
+/// compute_control for a caller that has already run forward_kinematics(model, data.dynamics,
+/// q) at the measured q (the run loop does, to place the links for the scene query): the same
+/// tick without computing the kinematics twice.
+void compute_control_at_kinematics(const Model& model, int ee, const ControllerOptions& options,
+                                   ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                   const std::vector<LinkProximity>& proximities);
 
 }  // namespace nsq::core

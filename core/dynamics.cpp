@@ -82,6 +82,13 @@ const Eigen::VectorXd& compute_coriolis(const Model& model, Data& data, const Ve
   return data.coriolis;
 }
 
+const Eigen::VectorXd& compute_nonlinear_effects(const Model& model, Data& data, const VectorRef& v,
+                                                 const Eigen::Vector3d& gravity) {
+  assert(v.size() == model.nq());
+  newton_euler(model, data, &v, nullptr, gravity, data.tau);
+  return data.tau;
+}
+
 double kinetic_energy(const Model& model, Data& data, const VectorRef& v) {
   double energy = 0.0;
   for (int i = 0; i < model.nq(); ++i) {

@@ -32,6 +32,11 @@ const Eigen::VectorXd& compute_gravity(const Model& model, Data& data,
 const Eigen::VectorXd& compute_coriolis(const Model& model, Data& data,
                                         const Eigen::Ref<const Eigen::VectorXd>& v);
 
+/// h(q, q̇) + g(q): the torque that cancels the Coriolis, centrifugal and gravity effects
+/// (Pinocchio's nonLinearEffects), in one Newton–Euler pass; rnea with q̈ = 0. Fills data.tau.
+const Eigen::VectorXd& compute_nonlinear_effects(const Model& model, Data& data,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& v,
+                                                 const Eigen::Vector3d& gravity = kStandardGravity);
 /// Kinetic energy ½ q̇ᵀ A(q) q̇, J (computed from body velocities, not from data.mass_matrix).
 double kinetic_energy(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v);
 

@@ -33,13 +33,35 @@ NullSpaceQuality null_space_quality(const NullSpaceProjector& projector,
   NullSpaceQuality quality;
   // Eq. 7 and 8.
   quality.null_jacobian_transpose.noalias() = projector.transpose * secondary.transpose();
-  const Eigen::JacobiSVD<JointTaskMatrix> svd(quality.null_jacobian_transpose, Eigen::ComputeFullV);
   // Eq. 9 (the projector's null space has at least n − m_P dimensions, so k never exceeds it).
   const int k = std::max(0, std::min(n - projector.task_dimension, m_s));
   quality.rank = k;
   quality.available_rank = std::min(projector.null_dimension(), m_s);
-  quality.sigma = svd.singularValues().head(k);
-  quality.axes = svd.matrixV().leftCols(k);
+  if (k > 0) {
+    // Eq. 8 on J_Nᵀ = Q C with Q = projector.range_basis orthonormal and C = Qᵀ J_Nᵀ:
+    // J_N J_Nᵀ = Cᵀ C, so C ((n − r_P)×m_S, one row on the Panda) has J_Nᵀ's singular values
+    // and right singular vectors, at a fraction of the cost of decomposing the n×m_S J_Nᵀ.
+    JointTaskMatrix coordinates(projector.null_dimension(), m_s);
+    coordinates.noalias() = projector.range_basis.transpose() * quality.null_jacobian_transpose;
+    if (coordinates.rows() == 1) {
+      // One row (k = 1): its SVD is its norm and its direction (the first axis if it is 0).
+      const double norm = coordinates.norm();
+      quality.sigma.setConstant(1, norm);
+      quality.axes.setZero(m_s, 1);
+      if (norm > 0.0) {
+        quality.axes.col(0) = coordinates.row(0).transpose() / norm;
+      } else {
+        quality.axes(0, 0) = 1.0;
+      }
+    } else {
+      const Eigen::JacobiSVD<JointTaskMatrix> svd(coordinates, Eigen::ComputeFullV);
+      quality.sigma = svd.singularValues().head(k);
+      quality.axes = svd.matrixV().leftCols(k);
+    }
+  } else {
+    quality.sigma.resize(0);
+    quality.axes.resize(m_s, 0);
+  }
 
   // Directions (and null axes for a pose task) from each axis.
   const int linear_rows = std::min(m_s, 3);
@@ -66,9 +88,19 @@ NullSpaceQuality null_space_quality(const NullSpaceProjector& projector,
 double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& jacobian) {
   assert(jacobian.rows() >= 1 && jacobian.rows() <= kMaxTaskDim && jacobian.cols() <= kMaxDof);
   if (jacobian.rows() > jacobian.cols()) return 0.0;
-  const TaskJacobian j = jacobian;
-  const Eigen::JacobiSVD<TaskJacobian> svd(j);
-  return svd.singularValues().prod();
+  // Π σ_i = Π r_ii for Jᵀ = Q R, here by modified Gram–Schmidt on J's rows, whose R is as
+  // accurate as Householder's (Björck & Paige 1992): a tenth of the cost of the SVD.
+  TaskJacobian rows = jacobian;
+  double product = 1.0;
+  for (int i = 0; i < rows.rows(); ++i) {
+    for (int j = 0; j < i; ++j)
+      rows.row(i) -= rows.row(j).dot(rows.row(i)) * rows.row(j);
+    const double r = rows.row(i).norm();
+    if (!(r > 0.0)) return 0.0;
+    product *= r;
+    rows.row(i) /= r;
+  }
+  return product;
 }
 
 }  // namespace nsq::core

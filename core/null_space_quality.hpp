@@ -63,8 +63,9 @@ NullSpaceQuality null_space_quality(const NullSpaceProjector& projector,
                                     const Eigen::Ref<const Eigen::MatrixXd>& j_s,
                                     const NullSpaceQualityOptions& options = {});
 
-/// Yoshikawa's manipulability w = sqrt(det(J Jᵀ)) of an m×n Jacobian, computed as the product
-/// of its singular values (0 when m > n). Precondition: 1 ≤ m ≤ kMaxTaskDim, n ≤ kMaxDof.
+/// Yoshikawa's manipulability w = sqrt(det(J Jᵀ)) of an m×n Jacobian, the product of its
+/// singular values, computed as Π r_ii of a QR of Jᵀ (0 when m > n).
+/// Precondition: 1 ≤ m ≤ kMaxTaskDim, n ≤ kMaxDof.
 double manipulability(const Eigen::Ref<const Eigen::MatrixXd>& jacobian);
 
 }  // namespace nsq::core

@@ -1,7 +1,10 @@
 #include "core/nullspace_projector.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cassert>
 
 #include "core/pseudo_inverse.hpp"
@@ -18,23 +21,51 @@ void fix_sign(Eigen::MatrixBase<Derived>&& v) {
   if (v(largest) < 0.0) v = -v;
 }
 
-// The part both projectors share: J_P's singular values, numerical rank and null-space basis,
-// from the SVD of J_Pᵀ (n×m_P): its left singular vectors beyond r_P span null(J_P).
+// Full row rank, certified: J_Pᵀ = Q [R; 0] by Householder QR, J_P's singular values from the
+// eigenvalues of Rᵀ R = J_P J_Pᵀ, null(J_P) = the last n − m_P columns of Q. False (nothing
+// set) when J_P is wide of n or some σ is below `min_ratio` of the largest.
+bool full_rank_basis(const JointTaskMatrix& j_p_transpose, double min_ratio,
+                     NullSpaceProjector& projector) {
+  const int n = static_cast<int>(j_p_transpose.rows());
+  const int m = static_cast<int>(j_p_transpose.cols());
+  if (m > n || !(min_ratio < 1.0)) return false;
+  const Eigen::HouseholderQR<JointTaskMatrix> qr(j_p_transpose);
+  TaskMatrix r = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+  TaskMatrix gram(m, m);
+  gram.noalias() = r.transpose() * r;
+  const Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen(gram, Eigen::EigenvaluesOnly);
+  const TaskVector& lambda = eigen.eigenvalues();  // ascending
+  if (!(lambda[0] > min_ratio * min_ratio * lambda[m - 1])) return false;
+  projector.task_sigma = lambda.reverse().cwiseSqrt();
+  projector.task_rank = m;
+  const int d = n - m;
+  projector.joint_basis.setZero(n, d);
+  projector.joint_basis.bottomRows(d).setIdentity();
+  projector.joint_basis.applyOnTheLeft(qr.householderQ());
+  return true;
+}
+
+// The part both projectors share: J_P's singular values, numerical rank and null-space basis.
+// A well-conditioned J_P (the usual case) takes full_rank_basis; otherwise the SVD of
+// J_Pᵀ (n×m_P) decides the rank and its left singular vectors beyond r_P span null(J_P).
 NullSpaceProjector task_basis(ProjectorKind kind, const Eigen::Ref<const Eigen::MatrixXd>& j_p,
                               const ProjectorOptions& options) {
   const int m = static_cast<int>(j_p.rows());
   const int n = static_cast<int>(j_p.cols());
   assert(m >= 1 && m <= kMaxTaskDim && n >= 1 && n <= kMaxDof);
   const JointTaskMatrix j_p_transpose = j_p.transpose();
-  const Eigen::JacobiSVD<JointTaskMatrix> svd(j_p_transpose, Eigen::ComputeFullU);
   NullSpaceProjector projector;
   projector.kind = kind;
   projector.task_dimension = m;
-  projector.task_sigma = svd.singularValues();
-  projector.task_rank = numerical_rank(projector.task_sigma, options.relative_rank_tolerance);
-  const int d = n - projector.task_rank;
-  projector.joint_basis = svd.matrixU().rightCols(d);
-  for (int i = 0; i < d; ++i)
+  const double min_ratio =
+      std::max(options.qr_min_sigma_ratio, 2.0 * options.relative_rank_tolerance);
+  if (!full_rank_basis(j_p_transpose, min_ratio, projector)) {
+    const Eigen::JacobiSVD<JointTaskMatrix> svd(j_p_transpose, Eigen::ComputeFullU);
+    projector.task_sigma = svd.singularValues();
+    projector.task_rank = numerical_rank(projector.task_sigma, options.relative_rank_tolerance);
+    projector.joint_basis = svd.matrixU().rightCols(n - projector.task_rank);
+  }
+  for (int i = 0; i < projector.null_dimension(); ++i)
     fix_sign(projector.joint_basis.col(i));
   return projector;
 }
@@ -58,6 +89,7 @@ NullSpaceProjector kinematic_projector(const Eigen::Ref<const Eigen::MatrixXd>& 
   const JointMatrix& z = projector.joint_basis;
   projector.transpose.noalias() = z * z.transpose();
   projector.torque_basis = z;
+  projector.range_basis = z;
   return projector;
 }
 
@@ -72,6 +104,7 @@ NullSpaceProjector dynamic_projector(const Eigen::Ref<const Eigen::MatrixXd>& j_
   if (d == 0) {
     projector.transpose.setZero(n, n);
     projector.torque_basis.resize(n, 0);
+    projector.range_basis.resize(n, 0);
     return projector;
   }
   // Eq. 17–19 in the form N̄_Pᵀ = A Z (Zᵀ A Z)⁻¹ Zᵀ: with J̄_P = A⁻¹ J_Pᵀ Λ, N̄_P = I − J̄_P J_P
@@ -86,6 +119,10 @@ NullSpaceProjector dynamic_projector(const Eigen::Ref<const Eigen::MatrixXd>& j_
   JointMatrix weighted = z.transpose();  // becomes (Zᵀ A Z)⁻¹ Zᵀ
   llt.solveInPlace(weighted);
   projector.transpose.noalias() = a_z * weighted;
+  // The range of N̄_Pᵀ is that of A Z: its orthonormal basis from a Householder QR.
+  const Eigen::HouseholderQR<JointMatrix> range(a_z);
+  projector.range_basis.setIdentity(n, d);
+  projector.range_basis.applyOnTheLeft(range.householderQ());
   projector.torque_basis = a_z;
   for (int i = 0; i < d; ++i)
     projector.torque_basis.col(i).normalize();

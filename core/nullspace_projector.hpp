@@ -33,6 +33,12 @@ struct ProjectorOptions {
   /// J_P's singular values σ_i ≤ relative_rank_tolerance · σ_1 count as zero (dimensionless):
   /// they set the primary task's numerical rank r_P.
   double relative_rank_tolerance = 1e-9;
+  /// When every singular value of J_P exceeds this fraction of the largest (and the rank
+  /// tolerance), J_P has full row rank, its singular values are taken from the eigenvalues of
+  /// J_P J_Pᵀ (relative error below 1e-12 at this bound) and null(J_P) from a Householder QR
+  /// of J_Pᵀ: under half the cost of the SVD, which is used otherwise, near singularities
+  /// (dimensionless; ≥ 1 always takes the SVD).
+  double qr_min_sigma_ratio = 1e-2;
 };
 
 /// A null-space projector and its joint basis.
@@ -50,6 +56,11 @@ struct NullSpaceProjector {
   /// i being the torque direction that drives the joints along joint_basis column i (eq. 5–6):
   /// b_i = z_i (kinematic), b_i = A z_i / ‖A z_i‖ (dynamic, so that A⁻¹ b_i ∥ z_i).
   JointMatrix torque_basis;
+  /// Q, n×(n − r_P): an orthonormal basis of the range of `transpose` (N_Pᵀ = Q Qᵀ N_Pᵀ): Z for
+  /// the kinematic kind, A Z orthonormalised for the dynamic one. N_Pᵀ M and the small
+  /// (n − r_P)-row matrix Qᵀ N_Pᵀ M have the same singular values and right singular vectors,
+  /// which is how null_space_quality decomposes J_Nᵀ (eq. 8) cheaply.
+  JointMatrix range_basis;
   TaskVector task_sigma;   ///< singular values of J_P, descending (min(m_P, n) of them)
   int task_dimension = 0;  ///< m_P, the rows of J_P
   int task_rank = 0;       ///< r_P, the numerical rank of J_P

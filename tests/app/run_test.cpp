@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -35,6 +36,19 @@ std::string read(const fs::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+// The text without the lines of the wall-clock keys (wall_time_s, realtime_factor).
+std::string without_wall_clock(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, kept;
+  while (std::getline(in, line)) {
+    if (line.find("\"wall_time_s\"") != std::string::npos ||
+        line.find("\"realtime_factor\"") != std::string::npos)
+      continue;
+    kept += line + "\n";
+  }
+  return kept;
 }
 
 fs::path temp_dir(const std::string& name) {
@@ -88,7 +102,18 @@ TEST(Fig5, RerunGivesIdenticalTimeSeries) {
   const std::string first = read(a / "timeseries.csv");
   EXPECT_GT(first.size(), 10000u);
   EXPECT_EQ(first, read(b / "timeseries.csv"));
-  EXPECT_EQ(read(a / "summary.json"), read(b / "summary.json"));
+  // The summaries agree byte for byte except for the wall-clock measurements, which stand on
+  // their own lines.
+  const std::string summary_a = read(a / "summary.json"), summary_b = read(b / "summary.json");
+  EXPECT_EQ(without_wall_clock(summary_a), without_wall_clock(summary_b));
+  for (const std::string& summary : {summary_a, summary_b}) {
+    const std::string kept = without_wall_clock(summary);
+    EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'),
+              std::count(kept.begin(), kept.end(), '\n') + 2);
+    const nlohmann::json json = nlohmann::json::parse(summary);
+    EXPECT_GT(json["wall_time_s"].get<double>(), 0.0);
+    EXPECT_GT(json["realtime_factor"].get<double>(), 0.0);
+  }
   fs::remove_all(a);
   fs::remove_all(b);
 }

@@ -1,7 +1,8 @@
 # Google Benchmark suite: `make bench` builds nsq_bench and writes build/bench.json.
 find_package(benchmark REQUIRED)
 
-add_executable(nsq_bench scene_bench.cpp)
-target_link_libraries(nsq_bench PRIVATE nsq::collision nsq::core benchmark::benchmark_main)
+add_executable(nsq_bench scene_bench.cpp tick_bench.cpp)
+target_link_libraries(nsq_bench PRIVATE nsq::app nsq::collision nsq::core
+  benchmark::benchmark_main)
 target_compile_definitions(nsq_bench PRIVATE NSQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(nsq_bench PRIVATE ${NSQ_WARNINGS})

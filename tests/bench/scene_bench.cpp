@@ -10,9 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_setting.hpp"
 #include "collision/scene.hpp"
-#include "core/kinematics.hpp"
-#include "core/urdf_loader.hpp"
 
 namespace {
 
@@ -32,69 +31,68 @@ Eigen::Isometry3d at(const Eigen::Vector3d& p) {
   return pose;
 }
 
-// The Panda at the ready pose with up to three obstacles, none touching: the sphere 5 cm from
-// link 4, the box 5 cm from link 7, the (non-convex) torus 6.5 cm from link 3.
-struct PandaScene {
-  core::Model model = core::load_urdf(asset("panda/panda.urdf"));
-  std::vector<Eigen::Isometry3d> link_poses;
-  std::vector<collision::Shape> shapes = {mesh("obstacles/sphere.obj"), mesh("obstacles/box.obj"),
-                                          mesh("obstacles/torus.obj")};
-  std::vector<Eigen::Isometry3d> obstacle_poses;
-
-  PandaScene() {
-    core::Data data(model);
-    Eigen::VectorXd q(7);
-    q << 0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4;
-    core::forward_kinematics(model, data, q);
-    for (int l = 0; l < static_cast<int>(model.links.size()); ++l)
-      link_poses.push_back(core::link_pose(model, data, l));
-    const auto beside = [&](const char* link, const Eigen::Vector3d& offset) {
-      return at(link_poses[model.link_index(link)] * offset);
-    };
-    obstacle_poses = {beside("panda_link4", {0.0, -0.16, 0.0}),
-                      beside("panda_link6", {0.0, 0.19, -0.03}),
-                      beside("panda_link3", {0.0, 0.23, -0.14})};
-  }
-};
-
-const PandaScene& panda() {
-  static const PandaScene scene;
-  return scene;
-}
-
-void scene_query(benchmark::State& state, double cutoff) {
-  const PandaScene& p = panda();
-  const int n = static_cast<int>(state.range(0));
-  const std::vector<collision::Shape> shapes(p.shapes.begin(), p.shapes.begin() + n);
-  const std::vector<Eigen::Isometry3d> poses(p.obstacle_poses.begin(),
-                                             p.obstacle_poses.begin() + n);
-  const collision::Scene scene(p.model, shapes);
+// One tick's query in the benchmarks' setting (three_obstacles.yaml): the first `count` of
+// the sphere, box and rock at their initial poses, the Panda at q0, the cutoff at ρ_0 as in
+// app::ClosedLoop::tick (or infinity: every pair, what a logged sample and `nsq inspect` do).
+void scene_query(benchmark::State& state, const std::vector<collision::Shape>& shapes,
+                 const std::vector<Eigen::Isometry3d>& obstacle_poses, double cutoff) {
+  const app::Scenario& scenario = bench::three_obstacles();
+  const std::vector<Eigen::Isometry3d> link_poses = bench::initial_link_poses(scenario);
+  const collision::Scene scene(scenario.model, shapes);
   collision::SceneData data(scene);
   collision::QueryOptions options;
   options.cutoff = cutoff;
   for (auto _ : state) {
-    collision::compute_distances(scene, data, p.link_poses, poses, options);
+    collision::compute_distances(scene, data, link_poses, obstacle_poses, options);
     benchmark::DoNotOptimize(data.nearest.data());
   }
   double nearest = std::numeric_limits<double>::infinity();
-  for (const collision::LinkObstacleDistance& d : data.nearest)
+  int within_rho0 = 0;
+  for (const collision::LinkObstacleDistance& d : data.pairs) {
     nearest = std::min(nearest, d.distance);
+    within_rho0 += d.computed && d.distance < scenario.controller.field.rho0;
+  }
   state.counters["pairs_computed"] = data.pairs_computed;
   state.counters["pairs_culled"] = data.pairs_culled;
+  state.counters["pairs_within_rho0"] = within_rho0;
   state.counters["nearest_m"] = nearest;
 }
 
-// One tick's query with the cutoff at a typical influence distance ρ0 = 0.1 m.
+void setting_query(benchmark::State& state, double cutoff) {
+  const app::Scenario& scenario = bench::three_obstacles();
+  const int count = static_cast<int>(state.range(0));
+  std::vector<collision::Shape> shapes;
+  for (int o = 0; o < count; ++o)
+    shapes.push_back(collision::Shape::from_mesh(scenario.obstacles[o].mesh));
+  std::vector<Eigen::Isometry3d> poses = bench::initial_obstacle_poses(scenario);
+  poses.resize(count);
+  scene_query(state, shapes, poses, cutoff);
+}
+
 void BM_SceneQuery(benchmark::State& state) {
-  scene_query(state, 0.1);
+  setting_query(state, bench::three_obstacles().controller.field.rho0);
 }
 BENCHMARK(BM_SceneQuery)->Arg(1)->Arg(3);
 
-// Every pair, whatever the distance (what `nsq inspect` computes).
 void BM_SceneQueryAllPairs(benchmark::State& state) {
-  scene_query(state, std::numeric_limits<double>::infinity());
+  setting_query(state, std::numeric_limits<double>::infinity());
 }
 BENCHMARK(BM_SceneQueryAllPairs)->Arg(1)->Arg(3);
+
+// The same query with the rock replaced by the (non-convex) torus 6.5 cm from link 3: its
+// 65-part decomposition dominates the query, which is why the setting leaves it out.
+void BM_SceneQueryTorus(benchmark::State& state) {
+  const app::Scenario& scenario = bench::three_obstacles();
+  const std::vector<Eigen::Isometry3d> link_poses = bench::initial_link_poses(scenario);
+  std::vector<collision::Shape> shapes = {collision::Shape::from_mesh(scenario.obstacles[0].mesh),
+                                          collision::Shape::from_mesh(scenario.obstacles[1].mesh),
+                                          mesh("obstacles/torus.obj")};
+  std::vector<Eigen::Isometry3d> poses = bench::initial_obstacle_poses(scenario);
+  poses[2] =
+      at(link_poses[scenario.model.link_index("panda_link3")] * Eigen::Vector3d(0.0, 0.23, -0.14));
+  scene_query(state, shapes, poses, scenario.controller.field.rho0);
+}
+BENCHMARK(BM_SceneQueryTorus)->Arg(3);
 
 // One pair: the link-4 capsule mesh against an obstacle 5 cm away.
 void pair(benchmark::State& state, const collision::Shape& obstacle,

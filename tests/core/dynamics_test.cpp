@@ -90,6 +90,17 @@ TEST_F(PandaDynamics, RneaSplitsIntoInertiaCoriolisAndGravity) {
   }
 }
 
+TEST_F(PandaDynamics, NonlinearEffectsAreCoriolisPlusGravity) {
+  // The controller's one-pass h + g (compute_nonlinear_effects) against the two separate passes.
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = random_q(), v = random_v(2.0);
+    forward_kinematics(model, data, q);
+    const Eigen::VectorXd expected =
+        compute_coriolis(model, data, v) + compute_gravity(model, data);
+    ASSERT_TRUE(CompareMatrices(compute_nonlinear_effects(model, data, v), expected, 1e-12));
+  }
+}
+
 TEST_F(PandaDynamics, GravityIsTheGradientOfPotentialEnergy) {
   const double h = 1e-6;
   for (int trial = 0; trial < 20; ++trial) {

@@ -159,6 +159,29 @@ TEST_F(PandaProjector, SingularPrimaryTaskGrowsTheNullSpace) {
   EXPECT_EQ(dynamically_consistent_inverse(singular, a).rank, 5);
 }
 
+TEST_F(PandaProjector, QrPathAgreesWithTheSvd) {
+  // A well-conditioned J_P takes the QR path (singular values from J_P J_Pᵀ, null space from
+  // Householder); qr_min_sigma_ratio = 1 forces the SVD. Both describe the same projector.
+  ProjectorOptions svd_only;
+  svd_only.qr_min_sigma_ratio = 1.0;
+  int qr_taken = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    random_state();
+    const NullSpaceProjector svd = dynamic_projector(j_p, a, svd_only);
+    const NullSpaceProjector fast = dynamic_projector(j_p, a);
+    qr_taken += svd.task_sigma[5] > 1e-2 * svd.task_sigma[0] ? 1 : 0;
+    ASSERT_EQ(fast.task_rank, svd.task_rank);
+    EXPECT_TRUE(CompareMatrices(fast.task_sigma, svd.task_sigma, 1e-12 * svd.task_sigma[0]));
+    EXPECT_TRUE(CompareMatrices(fast.joint_basis, svd.joint_basis, 1e-10)) << "trial " << trial;
+    EXPECT_TRUE(CompareMatrices(fast.transpose, svd.transpose, 1e-10)) << "trial " << trial;
+    EXPECT_TRUE(CompareMatrices(fast.range_basis.transpose() * fast.range_basis,
+                                Eigen::MatrixXd::Identity(1, 1), 1e-14));
+    EXPECT_TRUE(CompareMatrices(fast.range_basis * (fast.range_basis.transpose() * fast.transpose),
+                                fast.transpose, 1e-12));
+  }
+  EXPECT_GT(qr_taken, 50);  // most random poses are well conditioned
+}
+
 TEST(PlanarProjector, NullVectorIsTheCrossProductOfATwoRowTask) {
   const Model model = load_urdf(test::source_path("tests/data/planar_3r.urdf"));
   Data data(model);

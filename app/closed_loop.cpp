@@ -1,0 +1,139 @@
+#include "app/closed_loop.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "collision/convex_hull.hpp"
+#include "core/kinematics.hpp"
+
+namespace nsq::app {
+namespace {
+
+// The obstacle's mesh as both engines should see it: its hull when the scenario says it is
+// convex, else as loaded (FCL then classifies and, if need be, decomposes it).
+collision::TriangleMesh effective_mesh(const ObstacleSpec& obstacle) {
+  if (!obstacle.convex.value_or(false) || collision::is_convex(obstacle.mesh)) {
+    return obstacle.mesh;
+  }
+  const collision::ConvexHull hull = collision::convex_hull(obstacle.mesh.vertices);
+  collision::TriangleMesh mesh;
+  mesh.source = obstacle.mesh.source + " (convex hull)";
+  mesh.vertices = hull.vertices;
+  mesh.triangles = hull.triangles;
+  return mesh;
+}
+
+Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
+  Eigen::Isometry3d pose = obstacle.pose;
+  pose.translation() = obstacle.motion.position(t, obstacle.pose.translation());
+  return pose;
+}
+
+WorldOptions world_options(const Scenario& scenario) {
+  WorldOptions options;
+  options.time_step = scenario.simulation.dt;
+  options.gravity = scenario.simulation.gravity;
+  options.joint_limits = scenario.simulation.joint_limits;
+  return options;
+}
+
+// The world with the scenario's obstacles, and the same meshes as FCL shapes.
+std::unique_ptr<World> make_world(const Scenario& scenario, std::vector<collision::Shape>& shapes) {
+  auto world = std::make_unique<World>(scenario.model, world_options(scenario));
+  for (const ObstacleSpec& obstacle : scenario.obstacles) {
+    collision::TriangleMesh mesh = effective_mesh(obstacle);
+    world->add_obstacle(mesh, obstacle_pose(obstacle, 0.0), collision::is_convex(mesh));
+    shapes.push_back(collision::Shape::from_mesh(std::move(mesh)));
+  }
+  return world;
+}
+
+std::unique_ptr<collision::Scene> make_scene(const Scenario& scenario,
+                                             std::unique_ptr<World>& world) {
+  std::vector<collision::Shape> shapes;
+  world = make_world(scenario, shapes);
+  return std::make_unique<collision::Scene>(scenario.model, shapes);
+}
+
+}  // namespace
+
+ClosedLoop::ClosedLoop(const Scenario& scenario, AvoidanceMode mode)
+    : scenario_(scenario),
+      model_(scenario.model),
+      ee_(scenario.model.link_index(scenario.robot.ee)),
+      options_(scenario.controller),
+      scene_(make_scene(scenario, world_)),
+      scene_data_(*scene_),
+      link_poses_(scenario.model.links.size()),
+      obstacle_poses_(scenario.obstacles.size()),
+      field_acts_on_(scenario.model.links.size(), false),
+      control_(scenario.model),
+      q_(scenario.model.nq()),
+      v_(scenario.model.nq()) {
+  options_.mode = mode;
+  query_.cutoff = scenario.controller.field.rho0;
+  every_pair_query_.cutoff = std::numeric_limits<double>::infinity();
+  const size_t pairs = scene_->link_count() * std::max<size_t>(1, scenario.obstacles.size());
+  proximities_.reserve(pairs);
+  control_.active.reserve(std::max(control_.active.capacity(), pairs));
+  for (int link : scenario.avoidance.links)
+    field_acts_on_[link] = true;
+  restart();
+}
+
+ClosedLoop::~ClosedLoop() = default;
+
+void ClosedLoop::restart() {
+  world_->set_state(scenario_.robot.q0, scenario_.robot.v0);
+  for (size_t o = 0; o < scenario_.obstacles.size(); ++o)
+    world_->set_obstacle_pose(static_cast<int>(o), obstacle_pose(scenario_.obstacles[o], 0.0));
+  core::hold_current_pose(model_, ee_, control_, scenario_.robot.q0);
+  step_ = 0;
+}
+
+double ClosedLoop::dt() const {
+  return scenario_.simulation.dt;
+}
+
+double ClosedLoop::time() const {
+  return static_cast<double>(step_) * scenario_.simulation.dt;
+}
+
+const std::vector<Contact>& ClosedLoop::contacts() const {
+  return world_->contacts();
+}
+
+void ClosedLoop::tick(bool every_pair) {
+  const double t = time();
+  // 1. State and obstacle poses.
+  world_->read_state(q_, v_);
+  for (size_t o = 0; o < scenario_.obstacles.size(); ++o) {
+    obstacle_poses_[o] = obstacle_pose(scenario_.obstacles[o], t);
+    world_->set_obstacle_pose(static_cast<int>(o), obstacle_poses_[o]);
+  }
+  // 2–3. Kinematics of the controller's model at the measured q (computed once: the sensor
+  // places the links with it and the controller goes on from it), and the scene query.
+  core::Data& kinematics = control_.dynamics;
+  core::forward_kinematics(model_, kinematics, q_);
+  for (size_t l = 0; l < model_.links.size(); ++l)
+    link_poses_[l] = core::link_pose(model_, kinematics, static_cast<int>(l));
+  collision::compute_distances(*scene_, scene_data_, link_poses_, obstacle_poses_,
+                               every_pair ? every_pair_query_ : query_);
+  proximities_.clear();
+  clearance_ = std::numeric_limits<double>::infinity();
+  const double rho0 = options_.field.rho0;
+  for (const collision::LinkObstacleDistance& pair : scene_data_.pairs) {
+    if (!pair.computed) continue;
+    clearance_ = std::min(clearance_, pair.distance);
+    if (!field_acts_on_[pair.link] || !(pair.distance < rho0)) continue;
+    proximities_.push_back(
+        {pair.link, pair.obstacle, pair.distance, pair.p_link_W, pair.p_obstacle_W, pair.normal_W});
+  }
+  // 4–5. Control.
+  core::compute_control_at_kinematics(model_, ee_, options_, control_, v_, proximities_);
+  // 6. Step.
+  world_->step(control_.tau);
+  ++step_;
+}
+
+}  // namespace nsq::app

@@ -1,0 +1,79 @@
+#pragma once
+// The closed loop of one run (DESIGN.md §7): the Bullet plant with its scripted obstacles, the
+// FCL distance sensor and the avoidance controller, advanced one tick at a time. run_scenario
+// drives it and records what it did; the benchmarks and the allocation test drive it alone, so
+// they measure exactly the tick a run executes.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "app/scenario.hpp"
+#include "app/world.hpp"
+#include "collision/scene.hpp"
+#include "core/avoidance_controller.hpp"
+
+namespace nsq::app {
+
+class ClosedLoop {
+ public:
+  /// Builds the world, the scene and the controller for `scenario` in `mode`, at the
+  /// scenario's initial state (t = 0). The scenario is kept by reference: it must outlive the
+  /// loop. Throws collision::MeshError for unusable meshes.
+  ClosedLoop(const Scenario& scenario, AvoidanceMode mode);
+  ~ClosedLoop();
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
+
+  /// One tick at t = step() · dt: read (q, q̇) from Bullet and move the obstacles to their
+  /// poses at t; forward kinematics; the scene query (cut off at ρ_0, or at infinity when
+  /// `every_pair` is set, which gives every link's clearance for the time series); the control
+  /// law; one Bullet step. No allocation in steady state (tests/app/tick_allocation_test.cpp).
+  void tick(bool every_pair = false);
+
+  /// Back to the scenario's initial state at t = 0 (same world, scene and controller), with
+  /// the primary-task target re-taken at q0.
+  void restart();
+
+  long step() const { return step_; }  ///< ticks done since construction or restart()
+  double time() const;                 ///< s, time of the next tick
+  double dt() const;                   ///< s
+  /// The state the last tick read (before its Bullet step), rad and rad/s.
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& v() const { return v_; }
+  /// The last tick's controller results (torques, errors, active pairs).
+  const core::ControllerData& control() const { return control_; }
+  /// The last tick's scene query.
+  const collision::Scene& scene() const { return *scene_; }
+  const collision::SceneData& scene_data() const { return scene_data_; }
+  /// The last tick's link–obstacle pairs within ρ_0 on links the field acts on, as given to
+  /// the controller.
+  const std::vector<core::LinkProximity>& proximities() const { return proximities_; }
+  /// m: the smallest link–obstacle distance the last query computed (+inf when none was
+  /// within its cutoff).
+  double clearance() const { return clearance_; }
+  /// Bullet's arm–obstacle contacts after the last tick's step.
+  const std::vector<Contact>& contacts() const;
+  /// The plant.
+  const World& world() const { return *world_; }
+
+ private:
+  const Scenario& scenario_;
+  const core::Model& model_;
+  int ee_ = -1;
+  core::ControllerOptions options_;
+  std::unique_ptr<World> world_;  // built together with scene_ (same meshes)
+  std::unique_ptr<collision::Scene> scene_;
+  collision::SceneData scene_data_;
+  collision::QueryOptions query_, every_pair_query_;
+  std::vector<Eigen::Isometry3d> link_poses_, obstacle_poses_;
+  std::vector<core::LinkProximity> proximities_;
+  std::vector<bool> field_acts_on_;
+  core::ControllerData control_;
+  Eigen::VectorXd q_, v_;
+  double clearance_ = 0.0;
+  long step_ = 0;
+};
+
+}  // namespace nsq::app

@@ -1,0 +1,86 @@
+// Benchmarks of one control tick (DESIGN.md §7) and of its parts, in the setting of
+// three_obstacles.yaml: the Bullet step, the controller, and the whole closed loop. The scene
+// query is in scene_bench.cpp. `make bench` runs them (Release) and writes build/bench.json.
+
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "app/closed_loop.hpp"
+#include "app/world.hpp"
+#include "bench_setting.hpp"
+#include "collision/convex_hull.hpp"
+#include "core/avoidance_controller.hpp"
+#include "core/dynamics.hpp"
+
+namespace {
+
+using namespace nsq;
+
+// Ticks between restarts from the initial state, so that the arm, pushed away by the field,
+// stays near the obstacles (1 s of simulated time; the restart itself costs ~1 µs in all).
+constexpr long kTicksPerRun = 1000;
+
+// One Bullet step of the arm with the three (convex) obstacles near it, torques held at g(q0).
+void BM_BulletStep(benchmark::State& state) {
+  const app::Scenario& scenario = bench::three_obstacles();
+  const core::Model& model = scenario.model;
+  app::WorldOptions options;
+  options.time_step = scenario.simulation.dt;
+  app::World world(model, options);
+  const std::vector<Eigen::Isometry3d> poses = bench::initial_obstacle_poses(scenario);
+  for (size_t o = 0; o < scenario.obstacles.size(); ++o)
+    world.add_obstacle(scenario.obstacles[o].mesh, poses[o],
+                       collision::is_convex(scenario.obstacles[o].mesh));
+  core::Data data(model);
+  core::forward_kinematics(model, data, scenario.robot.q0);
+  const Eigen::VectorXd tau = core::compute_gravity(model, data, scenario.simulation.gravity);
+  long ticks = 0;
+  for (auto _ : state) {
+    if (ticks++ % kTicksPerRun == 0) world.set_state(scenario.robot.q0, scenario.robot.v0);
+    world.step(tau);
+  }
+  state.counters["contacts"] = static_cast<double>(world.contacts().size());
+}
+BENCHMARK(BM_BulletStep);
+
+// Everything the controller does in a tick with the setting's link–obstacle pairs within ρ_0
+// (kinematics, dynamics, projector, NSQ per active pair, field, torques), at q0.
+void BM_ControllerTick(benchmark::State& state) {
+  const app::Scenario scenario = bench::first_obstacles(static_cast<int>(state.range(0)));
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  loop.tick();  // the scene query at q0 gives the pairs
+  const std::vector<core::LinkProximity> proximities = loop.proximities();
+  core::ControllerOptions options = scenario.controller;
+  options.mode = core::AvoidanceMode::kProjected;
+  const core::Model& model = scenario.model;
+  const int ee = model.link_index(scenario.robot.ee);
+  core::ControllerData data(model);
+  core::hold_current_pose(model, ee, data, scenario.robot.q0);
+  for (auto _ : state) {
+    core::compute_control(model, ee, options, data, scenario.robot.q0, scenario.robot.v0,
+                          proximities);
+    benchmark::DoNotOptimize(data.tau.data());
+  }
+  state.counters["active_pairs"] = static_cast<double>(data.active.size());
+}
+BENCHMARK(BM_ControllerTick)->Arg(3);
+
+// One whole tick as a run executes it (app::ClosedLoop::tick: obstacles moving, state read,
+// kinematics, scene query cut off at ρ_0, controller, Bullet step), projected mode.
+void BM_ClosedLoopTick(benchmark::State& state) {
+  const app::Scenario scenario = bench::first_obstacles(static_cast<int>(state.range(0)));
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  long active = 0, ticks = 0;
+  for (auto _ : state) {
+    if (loop.step() == kTicksPerRun) loop.restart();
+    loop.tick();
+    active += static_cast<long>(loop.control().active.size());
+    ++ticks;
+  }
+  state.counters["active_pairs"] = static_cast<double>(active) / static_cast<double>(ticks);
+}
+BENCHMARK(BM_ClosedLoopTick)->Arg(3);
+
+}  // namespace
