@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/batch_cli.hpp"
 #include "app/inspect.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
@@ -118,6 +119,8 @@ int main(int argc, char** argv) {
                           "Output folder (default out/<scenario name>); writes comparison.json "
                           "and MODE/{timeseries.csv,summary.json}");
 
+  const nsq::app::BatchCommands batch_commands(cli);  // batch, sweep, merge, check
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -126,6 +129,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (const std::optional<int> status = batch_commands.run()) return *status;
     if (*inspect_cmd) {
       inspect.obstacles = zip_obstacles(obstacle_meshes, obstacle_poses, obstacle_scales);
       nsq::app::run_inspect(inspect, std::cout);

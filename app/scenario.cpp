@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/yaml_reader.hpp"
 #include "core/urdf_loader.hpp"
 
 namespace nsq::app {
@@ -21,192 +22,9 @@ namespace fs = std::filesystem;
 constexpr std::uintmax_t kMaxScenarioBytes = 1u << 20;  // 1 MiB: a scenario is a few KiB
 constexpr int kMaxDepth = 32;                           // nesting levels of the document
 
-std::string fnv1a_hex(const std::string& bytes) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
-
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "an undefined value";
-  }
-}
-
-int depth_of(const YAML::Node& node) {
-  int deepest = 0;
-  if (node.IsMap()) {
-    for (const auto& item : node)
-      deepest = std::max(deepest, depth_of(item.second));
-  } else if (node.IsSequence()) {
-    for (const auto& item : node)
-      deepest = std::max(deepest, depth_of(item));
-  } else {
-    return 0;
-  }
-  return deepest + 1;
-}
-
-// Reads one YAML mapping strictly: every key must be consumed, and each value is checked for
-// type and range. Errors read `FILE:LINE: path.key: what was expected (got ...)`.
-class MapReader {
- public:
-  MapReader(const std::string& file, const YAML::Node& node, std::string path)
-      : file_(file), node_(node), path_(std::move(path)) {
-    if (!node.IsMap()) fail(node, "", "expected a mapping of keys, got " + describe(node));
-    std::set<std::string> seen;
-    for (const auto& item : node) {
-      const std::string key = item.first.Scalar();
-      if (!seen.insert(key).second) fail(item.first, key, "duplicate key");
-      keys_[key] = item.first.Mark().line;
-    }
-  }
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
-                         const std::string& what) const {
-    const int line = at.Mark().line >= 0 ? at.Mark().line + 1 : node_.Mark().line + 1;
-    throw ScenarioError(file_ + ":" + std::to_string(line) + ": " + qualified(key) + ": " + what);
-  }
-
-  std::string qualified(const std::string& key) const {
-    if (key.empty()) return path_.empty() ? "(document)" : path_;
-    return path_.empty() ? key : path_ + "." + key;
-  }
-
-  bool has(const std::string& key) const { return keys_.count(key) > 0; }
-
-  /// The value under `key`, marked as used; an undefined node when absent.
-  YAML::Node take(const std::string& key) {
-    used_.insert(key);
-    return has(key) ? node_[key] : YAML::Node(YAML::NodeType::Undefined);
-  }
-
-  double number(const std::string& key, double fallback,
-                const std::function<bool(double)>& valid = nullptr,
-                const std::string& expected = "") {
-    const YAML::Node value = take(key);
-    if (!value.IsDefined()) return fallback;
-    return number_of(value, key, valid, expected);
-  }
-
-  double number_of(const YAML::Node& value, const std::string& key,
-                   const std::function<bool(double)>& valid, const std::string& expected) const {
-    double x = 0.0;
-    if (!value.IsScalar() || !YAML::convert<double>::decode(value, x) || !std::isfinite(x)) {
-      fail(value, key, "expected a finite number, got " + describe(value));
-    }
-    if (valid && !valid(x)) fail(value, key, "expected " + expected + ", got " + value.Scalar());
-    return x;
-  }
-
-  bool boolean(const std::string& key, bool fallback) {
-    const YAML::Node value = take(key);
-    if (!value.IsDefined()) return fallback;
-    bool b = false;
-    if (!value.IsScalar() || !YAML::convert<bool>::decode(value, b)) {
-      fail(value, key, "expected true or false, got " + describe(value));
-    }
-    return b;
-  }
-
-  std::string text(const std::string& key, const std::string& fallback) {
-    const YAML::Node value = take(key);
-    if (!value.IsDefined()) return fallback;
-    if (!value.IsScalar()) fail(value, key, "expected a string, got " + describe(value));
-    return value.Scalar();
-  }
-
-  std::string choice(const std::string& key, const std::string& fallback,
-                     const std::vector<std::string>& allowed) {
-    const YAML::Node value = take(key);
-    if (!value.IsDefined()) return fallback;
-    return choice_of(value, key, allowed);
-  }
-
-  std::string choice_of(const YAML::Node& value, const std::string& key,
-                        const std::vector<std::string>& allowed) const {
-    std::string list;
-    for (const std::string& a : allowed)
-      list += (list.empty() ? "" : ", ") + a;
-    if (!value.IsScalar()) fail(value, key, "expected one of " + list + ", got " + describe(value));
-    for (const std::string& a : allowed) {
-      if (value.Scalar() == a) return a;
-    }
-    fail(value, key, "expected one of " + list + ", got '" + value.Scalar() + "'");
-  }
-
-  /// A list of `size` numbers (size < 0: any length ≥ 1).
-  Eigen::VectorXd vector_of(const YAML::Node& value, const std::string& key, int size,
-                            const std::function<bool(double)>& valid = nullptr,
-                            const std::string& expected = "") const {
-    const std::string count = size < 0 ? "numbers" : std::to_string(size) + " numbers";
-    if (!value.IsSequence())
-      fail(value, key, "expected a list of " + count + ", got " + describe(value));
-    if ((size >= 0 && static_cast<int>(value.size()) != size) || value.size() == 0) {
-      fail(value, key,
-           "expected a list of " + count + ", got " + std::to_string(value.size()) + " items");
-    }
-    Eigen::VectorXd v(value.size());
-    for (size_t i = 0; i < value.size(); ++i) {
-      v[static_cast<Eigen::Index>(i)] = number_of(value[i], key, valid, expected);
-    }
-    return v;
-  }
-
-  Eigen::Vector3d vector3(const std::string& key, const Eigen::Vector3d& fallback) {
-    const YAML::Node value = take(key);
-    if (!value.IsDefined()) return fallback;
-    return vector_of(value, key, 3);
-  }
-
-  /// Line (1-based) of `key`, or of the mapping when absent.
-  int line_of(const std::string& key) const {
-    auto it = keys_.find(key);
-    return (it != keys_.end() ? it->second : node_.Mark().line) + 1;
-  }
-
-  [[noreturn]] void fail_at_key(const std::string& key, const std::string& what) const {
-    throw ScenarioError(file_ + ":" + std::to_string(line_of(key)) + ": " + qualified(key) + ": " +
-                        what);
-  }
-
-  /// Rejects keys that were never taken, naming the allowed ones.
-  void finish() const {
-    for (const auto& item : node_) {
-      const std::string key = item.first.Scalar();
-      if (used_.count(key) == 0) {
-        std::string allowed;
-        for (const std::string& u : used_)
-          allowed += (allowed.empty() ? "" : ", ") + u;
-        fail(item.first, key, "unknown key (expected one of: " + allowed + ")");
-      }
-    }
-  }
-
-  const std::string& file() const { return file_; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string file_;
-  YAML::Node node_;
-  std::string path_;
-  std::map<std::string, int> keys_;
-  std::set<std::string> used_;
-};
+using yaml::describe;
+using yaml::fnv1a_hex;
+using yaml::MapReader;
 
 const auto positive = [](double x) { return x > 0; };
 const auto non_negative = [](double x) { return x >= 0; };
@@ -282,6 +100,62 @@ ObstacleMotion read_motion(MapReader& reader) {
   return motion;
 }
 
+// One `expect` block: the checks `nsq check` applies to runs of the listed modes.
+Expectation read_expectation(const std::string& file, const YAML::Node& node,
+                             const std::string& path,
+                             const std::vector<AvoidanceMode>& default_modes) {
+  MapReader r(file, node, path);
+  Expectation e;
+  e.line = node.Mark().line + 1;
+  e.modes = default_modes;
+  const YAML::Node modes = r.take("modes");
+  if (modes.IsDefined()) {
+    if (!modes.IsSequence() || modes.size() == 0) {
+      r.fail(modes, "modes", "expected a non-empty list of modes, got " + describe(modes));
+    }
+    e.modes.clear();
+    for (const YAML::Node& m : modes) {
+      const AvoidanceMode mode = *core::parse_avoidance_mode(
+          r.choice_of(m, "modes", {"none", "unprojected", "projected", "full"}));
+      if (std::find(e.modes.begin(), e.modes.end(), mode) != e.modes.end()) {
+        r.fail(m, "modes", std::string("duplicate mode ") + core::mode_name(mode));
+      }
+      e.modes.push_back(mode);
+    }
+  }
+  // Absent keys are taken too, so that an unknown key's message lists every allowed one.
+  const auto optional_bool = [&](const std::string& key) -> std::optional<bool> {
+    r.take(key);
+    if (!r.has(key)) return std::nullopt;
+    return r.boolean(key, false);
+  };
+  const auto optional_number = [&](const std::string& key, const std::function<bool(double)>& ok,
+                                   const std::string& expected) -> std::optional<double> {
+    r.take(key);
+    if (!r.has(key)) return std::nullopt;
+    return r.number(key, 0.0, ok, expected);
+  };
+  e.contact = optional_bool("contact");
+  e.reaches_zone = optional_bool("reaches_zone");
+  e.min_clearance_above = optional_number("min_clearance_above", nullptr, "a distance (m)");
+  e.ee_drift_below = optional_number("ee_drift_below", positive, "a distance > 0 (m)");
+  e.ee_rot_drift_below = optional_number("ee_rot_drift_below", positive, "an angle > 0 (rad)");
+  e.peak_force_below = optional_number("peak_force_below", positive, "a force > 0 (N)");
+  if (const auto steps = optional_number(
+          "max_saturated_steps", [](double x) { return x >= 0 && x == std::floor(x) && x < 2e9; },
+          "a whole number >= 0")) {
+    e.max_saturated_steps = static_cast<int>(*steps);
+  }
+  if (!e.contact && !e.reaches_zone && !e.min_clearance_above && !e.ee_drift_below &&
+      !e.ee_rot_drift_below && !e.peak_force_below && !e.max_saturated_steps) {
+    r.fail(node, "",
+           "expected at least one check (contact, reaches_zone, min_clearance_above, "
+           "ee_drift_below, ee_rot_drift_below, peak_force_below, max_saturated_steps)");
+  }
+  r.finish();
+  return e;
+}
+
 }  // namespace
 
 const char* to_string(MotionKind kind) {
@@ -338,16 +212,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   buffer << stream.rdbuf();
   const std::string content = buffer.str();
 
-  YAML::Node root;
-  try {
-    root = YAML::Load(content);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
-  }
-  if (depth_of(root) > kMaxDepth) {
-    throw ScenarioError(file + ":1: (document): nested deeper than " + std::to_string(kMaxDepth) +
-                        " levels");
-  }
+  const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
   const fs::path base = fs::absolute(path).parent_path();
 
   Scenario s;
@@ -538,6 +403,24 @@ Scenario load_scenario(const std::filesystem::path& path) {
         }
         r.finish();
         s.obstacles.push_back(std::move(o));
+      }
+    }
+  }
+  // expectations: one mapping, or a list of them
+  {
+    const YAML::Node node = top.take("expect");
+    if (node.IsDefined()) {
+      if (node.IsSequence()) {
+        if (node.size() == 0) top.fail(node, "expect", "expected a non-empty list of checks");
+        for (size_t i = 0; i < node.size(); ++i) {
+          s.expect.push_back(read_expectation(file, node[i], "expect[" + std::to_string(i) + "]",
+                                              s.avoidance.modes));
+        }
+      } else if (node.IsMap()) {
+        s.expect.push_back(read_expectation(file, node, "expect", s.avoidance.modes));
+      } else {
+        top.fail(node, "expect",
+                 "expected a mapping of checks or a list of them, got " + describe(node));
       }
     }
   }

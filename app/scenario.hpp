@@ -75,6 +75,20 @@ struct AvoidanceSpec {
   std::vector<int> links;  ///< model link indices the field acts on (all moving with geometry)
 };
 
+/// What runs of the scenario must show (`expect:`), checked by `nsq check`. Each block applies
+/// to its modes; a field left unset is not checked.
+struct Expectation {
+  std::vector<AvoidanceMode> modes;           ///< default: the scenario's avoidance.modes
+  std::optional<bool> contact;                ///< true: the obstacle touches the arm; false: never
+  std::optional<bool> reaches_zone;           ///< true: a link comes within ρ_0; false: none does
+  std::optional<double> min_clearance_above;  ///< m, the run's smallest clearance exceeds this
+  std::optional<double> ee_drift_below;       ///< m, largest end-effector position error below
+  std::optional<double> ee_rot_drift_below;   ///< rad, largest orientation error below
+  std::optional<double> peak_force_below;     ///< N, largest applied avoidance force below
+  std::optional<int> max_saturated_steps;     ///< steps with a clamped torque, at most
+  int line = 0;                               ///< line of the block in the file
+};
+
 struct Scenario {
   std::string file;  ///< the scenario file as given
   std::string name;  ///< defaults to the file's stem
@@ -87,6 +101,7 @@ struct Scenario {
   core::ControllerOptions controller;
   AvoidanceSpec avoidance;
   std::vector<ObstacleSpec> obstacles;
+  std::vector<Expectation> expect;  ///< empty: the file states no expectations
 };
 
 /// Reads and validates a scenario file: unknown keys, wrong types, out-of-range values,

@@ -16,3 +16,23 @@ add_dependencies(app_cli_test nsq)
 nsq_add_unit_test(app_inspect_distances_test SOURCES inspect_distances_test.cpp
   LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_inspect_distances_test nsq)
+# Wraps malloc to count every allocation of a closed-loop tick: keep it alone in its binary.
+nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp LIBS nsq::app)
+
+# Batches, sweeps and expectations.
+nsq_add_unit_test(app_summary_table_test SOURCES summary_table_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_expect_test SOURCES expect_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_sweep_test SOURCES sweep_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_sweep_stats_test SOURCES sweep_stats_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_batch_test SOURCES batch_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_batch_cli_test SOURCES batch_cli_test.cpp)
+add_dependencies(app_batch_cli_test nsq)
+
+# Scripted approaches: one test per file in scenarios/approaches/ (label `scenario`), which runs
+# the file in the modes its expect blocks name and checks them (`nsq check`).
+file(GLOB NSQ_APPROACH_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/approaches/*.yaml)
+foreach(scenario ${NSQ_APPROACH_SCENARIOS})
+  get_filename_component(stem ${scenario} NAME_WE)
+  add_test(NAME scenario.approaches.${stem} COMMAND nsq check ${scenario} --jobs 1)
+  set_tests_properties(scenario.approaches.${stem} PROPERTIES LABELS scenario)
+endforeach()

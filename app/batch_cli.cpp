@@ -1,0 +1,214 @@
+#include "app/batch_cli.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "app/batch.hpp"
+#include "app/expect.hpp"
+#include "app/inspect.hpp"  // UsageError
+#include "app/sweep.hpp"
+#include "app/sweep_stats.hpp"
+
+namespace nsq::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+int default_jobs() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+BatchOptions batch_options(int jobs, const std::string& shard, const fs::path& out) {
+  BatchOptions options;
+  options.jobs = jobs > 0 ? jobs : default_jobs();
+  options.shard = parse_shard(shard);
+  options.out_dir = out;
+  options.progress = &std::cout;
+  options.progress_is_terminal = ::isatty(STDOUT_FILENO) != 0;
+  return options;
+}
+
+// The sweep's statistics files from its summary table (the same for a full run and a merge).
+void write_sweep_reports(const fs::path& dir, const std::string& title, const SummaryTable& table,
+                         std::ostream& out) {
+  const std::vector<RunMetrics> metrics = metrics_from_table(table);
+  const std::vector<ModeAggregate> aggregates = aggregate_by_mode(metrics);
+  const PairedComparison paired = compare_paired(metrics, "projected", "unprojected");
+  const std::string markdown = sweep_markdown(title, aggregates, paired);
+  write_file_atomically(dir / "aggregate.csv", aggregate_csv(aggregates));
+  write_file_atomically(dir / "paired.csv", paired_csv(paired));
+  write_file_atomically(dir / "report.md", markdown);
+  out << markdown;
+}
+
+int finish(const SummaryTable& table, const fs::path& out, bool print_table) {
+  if (print_table) std::cout << readable_table(table);
+  const std::string errors = batch_errors(table);
+  if (!errors.empty()) std::cerr << errors;
+  std::cout << "wrote " << (out / "summary.csv").string() << " (" << table.rows.size()
+            << " runs)\n";
+  return batch_exit_status(table);
+}
+
+}  // namespace
+
+BatchCommands::BatchCommands(CLI::App& cli) {
+  const std::string jobs_help =
+      "Worker threads (default: the number of cores, " + std::to_string(default_jobs()) + " here)";
+  const std::string shard_help =
+      "Run only shard I of N: the runs whose index i (in the full run list) has i mod N = I";
+
+  batch_ = cli.add_subcommand(
+      "batch", "Run many scenarios in every mode in parallel; summary.csv and a table");
+  batch_->add_option("files", files_, "Scenario files (YAML)")->required();
+  batch_->add_option("--modes", modes_,
+                     "Comma-separated modes for every scenario (default: each scenario's "
+                     "avoidance.modes)");
+  batch_->add_option("--jobs,-j", jobs_, jobs_help)->check(CLI::PositiveNumber);
+  batch_->add_option("--out", out_,
+                     "Output folder (default out/batch): summary.csv, batch.json, and "
+                     "NAME/MODE/{timeseries.csv,summary.json}");
+  batch_->add_option("--shard", shard_, shard_help)->capture_default_str();
+
+  sweep_ = cli.add_subcommand(
+      "sweep", "Run a parameter sweep: per-run summaries, per-mode statistics, paired comparison");
+  sweep_->add_option("file", sweep_file_, "Sweep file (YAML)")->required();
+  sweep_->add_option("--jobs,-j", jobs_, jobs_help)->check(CLI::PositiveNumber);
+  sweep_->add_option("--out", out_,
+                     "Output folder (default out/<sweep name>): summary.csv, aggregate.csv, "
+                     "paired.csv, report.md, batch.json, NAME/MODE/summary.json");
+  sweep_->add_option("--shard", shard_, shard_help)->capture_default_str();
+  sweep_->add_flag("--timeseries", timeseries_, "Also write every run's timeseries.csv");
+
+  merge_ = cli.add_subcommand(
+      "merge", "Combine the output folders of a batch's or sweep's shards into the full result");
+  merge_->add_option("dirs", merge_dirs_, "Shard output folders (each with batch.json)")
+      ->required();
+  merge_->add_option("--out", out_, "Output folder for the merged summary")->required();
+
+  check_ = cli.add_subcommand(
+      "check", "Run scenarios in the modes their expect blocks name and check the expectations");
+  check_->add_option("files", check_files_, "Scenario files (YAML) with expect blocks")->required();
+  check_->add_option("--jobs,-j", jobs_, jobs_help)->check(CLI::PositiveNumber);
+  check_->add_option("--out", out_, "Also write NAME/MODE/{timeseries.csv,summary.json} here");
+}
+
+std::optional<int> BatchCommands::run() const {
+  if (*batch_) return run_batch_command();
+  if (*sweep_) return run_sweep_command();
+  if (*merge_) return run_merge_command();
+  if (*check_) return run_check_command();
+  return std::nullopt;
+}
+
+int BatchCommands::run_batch_command() const {
+  const fs::path out = out_.empty() ? fs::path("out/batch") : fs::path(out_);
+  BatchOptions options = batch_options(jobs_, shard_, out);
+  std::optional<std::vector<AvoidanceMode>> modes;
+  if (!modes_.empty()) modes = parse_mode_list(modes_, "--modes");
+  const std::vector<BatchItem> items = load_batch_items(files_, modes, options.jobs);
+  const std::vector<BatchRun> runs = batch_runs(items);
+  const std::vector<BatchResult> results = run_batch(items, runs, options);
+  const SummaryTable table = batch_table(items, runs, results, {});
+  write_batch_summary(out, table, batch_manifest("batch", "batch", items, runs, options.shard));
+  return finish(table, out, true);
+}
+
+int BatchCommands::run_sweep_command() const {
+  const Sweep sweep = load_sweep(sweep_file_);
+  const fs::path out = out_.empty() ? fs::path("out") / sweep.name : fs::path(out_);
+  BatchOptions options = batch_options(jobs_, shard_, out);
+  options.write_timeseries = timeseries_;
+  const std::vector<std::vector<SweepValue>> points = sweep_points(sweep);
+  std::vector<BatchItem> items(points.size());
+  parallel_for(points.size(), options.jobs, [&](size_t i) {
+    BatchItem& item = items[i];
+    item.file = sweep.file;
+    item.scenario = sweep_variant(sweep, points[i], i);
+    item.name = item.scenario->name;
+    item.modes = sweep.modes;
+    for (const SweepValue& v : points[i])
+      item.extra.push_back(v.cell);
+  });
+  const std::vector<BatchRun> runs = batch_runs(items);
+  std::cout << sweep.name << ": " << items.size() << " variants x " << sweep.modes.size()
+            << " modes = " << runs.size() << " runs";
+  if (options.shard.count > 1) {
+    std::cout << ", shard " << options.shard.index << "/" << options.shard.count;
+  }
+  std::cout << "\n";
+  const std::vector<BatchResult> results = run_batch(items, runs, options);
+  const SummaryTable table = batch_table(items, runs, results, sweep_columns(sweep));
+  nlohmann::ordered_json manifest = batch_manifest("sweep", sweep.name, items, runs, options.shard);
+  write_batch_summary(out, table, manifest);
+  write_sweep_reports(out, sweep.name, table, std::cout);
+  return finish(table, out, false);
+}
+
+int BatchCommands::run_merge_command() const {
+  std::vector<fs::path> dirs(merge_dirs_.begin(), merge_dirs_.end());
+  const MergedBatch merged = merge_batches(dirs);
+  const fs::path out = out_;
+  write_batch_summary(out, merged.table, merged.manifest);
+  const bool sweep = merged.manifest["kind"] == "sweep";
+  if (sweep) {
+    write_sweep_reports(out, merged.manifest["name"].get<std::string>(), merged.table, std::cout);
+  }
+  return finish(merged.table, out, !sweep);
+}
+
+int BatchCommands::run_check_command() const {
+  BatchOptions options = batch_options(jobs_, "0/1", out_);
+  options.progress = nullptr;
+  std::vector<BatchItem> items = load_batch_items(check_files_, std::nullopt, options.jobs);
+  for (BatchItem& item : items) {
+    if (!item.scenario) continue;
+    item.modes = expectation_modes(*item.scenario);
+    if (item.modes.empty()) {
+      item.error = item.file + ": no expect block: nothing to check";
+      item.scenario.reset();
+    }
+  }
+  const std::vector<BatchRun> runs = batch_runs(items);
+  const std::vector<BatchResult> results = run_batch(items, runs, options);
+  int status = 0;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const BatchItem& item = items[i];
+    if (!item.scenario) {
+      std::cerr << "nsq: " << item.error << "\n";
+      status = 2;
+      continue;
+    }
+    std::vector<RunSummary> summaries;
+    bool ran = true;
+    for (const BatchResult& result : results) {
+      if (runs[result.run].item != i) continue;
+      if (result.summary) {
+        summaries.push_back(*result.summary);
+      } else {
+        std::cerr << "nsq: " << item.file << " (" << core::mode_name(*runs[result.run].mode)
+                  << "): " << result.error << "\n";
+        ran = false;
+      }
+    }
+    if (!ran) {
+      status = std::max(status, 1);
+      continue;
+    }
+    const std::vector<ExpectationCheck> checks = check_expectations(*item.scenario, summaries);
+    int failed = 0;
+    for (const ExpectationCheck& c : checks)
+      failed += c.passed ? 0 : 1;
+    std::cout << item.file << ": " << checks.size() - failed << " of " << checks.size()
+              << " expectations hold\n"
+              << expectation_report(checks);
+    if (failed > 0) status = std::max(status, 1);
+  }
+  return status;
+}
+
+}  // namespace nsq::app

@@ -1,0 +1,43 @@
+#pragma once
+// The `nsq` subcommands over many runs: batch, sweep, merge and check (README "Batches and
+// sweeps"). Part of the nsq executable, not of the library.
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace nsq::app {
+
+class BatchCommands {
+ public:
+  /// Adds the subcommands to `cli`; the object must outlive its parsing.
+  explicit BatchCommands(CLI::App& cli);
+
+  /// Runs the subcommand the command line chose, if it is one of these, and returns its exit
+  /// status; nullopt otherwise. Errors in the input files are ScenarioErrors or UsageErrors
+  /// thrown to the caller (exit 2).
+  std::optional<int> run() const;
+
+ private:
+  int run_batch_command() const;
+  int run_sweep_command() const;
+  int run_merge_command() const;
+  int run_check_command() const;
+
+  CLI::App* batch_ = nullptr;
+  CLI::App* sweep_ = nullptr;
+  CLI::App* merge_ = nullptr;
+  CLI::App* check_ = nullptr;
+  std::vector<std::string> files_;
+  std::string sweep_file_;
+  std::vector<std::string> merge_dirs_;
+  std::vector<std::string> check_files_;
+  std::string modes_;
+  int jobs_ = 0;
+  std::string out_;
+  std::string shard_ = "0/1";
+  bool timeseries_ = false;
+};
+
+}  // namespace nsq::app

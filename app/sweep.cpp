@@ -1,0 +1,509 @@
+#include "app/sweep.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "app/json_util.hpp"
+#include "app/yaml_reader.hpp"
+#include "collision/mesh.hpp"
+
+namespace nsq::app {
+namespace {
+
+namespace fs = std::filesystem;
+using yaml::describe;
+using yaml::MapReader;
+
+constexpr std::uintmax_t kMaxSweepBytes = 1u << 20;
+constexpr int kMaxDepth = 32;
+constexpr size_t kMaxVariants = 100000;
+constexpr SweepParameter kAll[] = {
+    SweepParameter::kAzimuth, SweepParameter::kElevation, SweepParameter::kSpeed,
+    SweepParameter::kOffset,  SweepParameter::kMesh,      SweepParameter::kSize,
+    SweepParameter::kRho0,    SweepParameter::kGain,      SweepParameter::kQ0};
+
+bool is_number_parameter(SweepParameter p) {
+  return p != SweepParameter::kOffset && p != SweepParameter::kMesh && p != SweepParameter::kQ0;
+}
+
+bool changes_obstacle(SweepParameter p) {
+  return p == SweepParameter::kAzimuth || p == SweepParameter::kElevation ||
+         p == SweepParameter::kSpeed || p == SweepParameter::kOffset ||
+         p == SweepParameter::kMesh || p == SweepParameter::kSize;
+}
+
+fs::path resolve(const fs::path& base, const std::string& relative) {
+  const fs::path path(relative);
+  return path.is_absolute() ? path : (base / path).lexically_normal();
+}
+
+std::string number_cell(double x) {
+  return nlohmann::json(x).dump();
+}
+
+Eigen::Vector3d direction_from(double azimuth_deg, double elevation_deg) {
+  const double az = azimuth_deg * M_PI / 180.0, el = elevation_deg * M_PI / 180.0;
+  return Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+}
+
+// A uniform double in [0, 1) from the top 53 bits: the same on every standard library (unlike
+// std::uniform_real_distribution).
+double unit_interval(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+struct NumberRule {
+  std::function<bool(double)> valid;
+  std::string expected;
+};
+
+NumberRule rule_for(SweepParameter p, const Scenario& base) {
+  const auto positive = [](double x) { return x > 0; };
+  switch (p) {
+    case SweepParameter::kAzimuth:
+      return {nullptr, ""};
+    case SweepParameter::kElevation:
+      return {[](double x) { return x >= -90 && x <= 90; }, "an elevation in [-90, 90] (deg)"};
+    case SweepParameter::kSpeed:
+      return {positive, "a speed > 0 (m/s)"};
+    case SweepParameter::kSize:
+      return {positive, "a scale factor > 0"};
+    case SweepParameter::kRho0: {
+      const double rho_min = base.controller.field.rho_min;
+      return {[rho_min](double x) { return x > rho_min; },
+              "a distance greater than the base's rho_min = " + std::to_string(rho_min) + " (m)"};
+    }
+    case SweepParameter::kGain:
+      return {positive, "a gain > 0 (N m^2)"};
+    default:
+      return {nullptr, ""};
+  }
+}
+
+// One entry of a vector-valued list (offset, q0), checked.
+SweepValue vector_value(const MapReader& r, const YAML::Node& item, const std::string& key,
+                        SweepParameter p, const Scenario& base) {
+  SweepValue v;
+  if (p == SweepParameter::kOffset) {
+    v.vector = r.vector_of(item, key, 3);
+  } else {
+    const core::Model& model = base.model;
+    v.vector = r.vector_of(item, key, model.nq());
+    for (int i = 0; i < model.nq(); ++i) {
+      const core::Joint& j = model.joints[i];
+      if (v.vector[i] < j.lower || v.vector[i] > j.upper) {
+        r.fail(item[i], key,
+               "joint " + j.name + " = " + std::to_string(v.vector[i]) +
+                   " is outside its limits [" + std::to_string(j.lower) + ", " +
+                   std::to_string(j.upper) + "]");
+      }
+    }
+  }
+  v.cell = vector_json(v.vector).dump();
+  return v;
+}
+
+SweepRange read_range(MapReader& r, const YAML::Node& node, SweepParameter p, const Sweep& sweep,
+                      const fs::path& base_dir) {
+  const std::string key = parameter_key(p);
+  SweepRange range;
+  range.parameter = p;
+  range.line = node.Mark().line + 1;
+  if (p == SweepParameter::kMesh) {
+    const auto one = [&](const YAML::Node& item) {
+      if (!item.IsScalar()) r.fail(item, key, "expected a mesh file, got " + describe(item));
+      SweepValue v;
+      v.path = resolve(base_dir, item.Scalar()).string();
+      v.cell = item.Scalar();
+      collision::MeshLoadOptions options;
+      options.scale = sweep.base.obstacles[sweep.obstacle].scale;
+      try {
+        collision::load_mesh(v.path, options);
+      } catch (const collision::MeshError& e) {
+        r.fail(item, key, e.what());
+      }
+      range.values.push_back(v);
+    };
+    if (node.IsScalar()) {
+      one(node);
+    } else if (node.IsSequence() && node.size() > 0) {
+      for (const YAML::Node& item : node)
+        one(item);
+    } else {
+      r.fail(node, key, "expected a mesh file or a non-empty list of them, got " + describe(node));
+    }
+    return range;
+  }
+  if (!is_number_parameter(p)) {
+    if (!node.IsSequence() || node.size() == 0) {
+      r.fail(node, key,
+             "expected a list of values (each a list of numbers), got " + describe(node));
+    }
+    if (node[0].IsScalar()) {
+      range.values.push_back(vector_value(r, node, key, p, sweep.base));  // a single value
+    } else {
+      for (const YAML::Node& item : node)
+        range.values.push_back(vector_value(r, item, key, p, sweep.base));
+    }
+    return range;
+  }
+  const NumberRule rule = rule_for(p, sweep.base);
+  const auto number = [&](const YAML::Node& item) {
+    SweepValue v;
+    v.number = r.number_of(item, key, rule.valid, rule.expected);
+    v.cell = number_cell(v.number);
+    return v;
+  };
+  if (node.IsScalar()) {
+    range.values.push_back(number(node));
+  } else if (node.IsSequence()) {
+    if (node.size() == 0) r.fail(node, key, "expected a non-empty list of values");
+    for (const YAML::Node& item : node)
+      range.values.push_back(number(item));
+  } else if (node.IsMap()) {
+    MapReader m(r.file(), node, r.qualified(key));
+    if (!m.has("from")) m.fail_at_key("from", "required: the first value");
+    if (!m.has("to")) m.fail_at_key("to", "required: the last value");
+    const double from = m.number("from", 0.0, rule.valid, rule.expected);
+    const double to = m.number("to", 0.0, rule.valid, rule.expected);
+    if (sweep.random) {
+      if (m.has("count")) {
+        m.fail_at_key("count", "a random sample draws from [from, to]; count is for a grid");
+      }
+      if (to < from) m.fail_at_key("to", "expected to >= from for a random interval");
+      range.from = from;
+      range.to = to;
+    } else {
+      if (!m.has("count")) m.fail_at_key("count", "required for a grid: how many values");
+      const double count = m.number(
+          "count", 1, [](double x) { return x >= 1 && x <= 10000 && x == std::floor(x); },
+          "a whole number in [1, 10000]");
+      const int n = static_cast<int>(count);
+      for (int i = 0; i < n; ++i) {
+        SweepValue v;
+        v.number = n == 1 ? from : from + (to - from) * i / (n - 1);
+        v.cell = number_cell(v.number);
+        range.values.push_back(v);
+      }
+    }
+    m.finish();
+  } else {
+    r.fail(node, key,
+           "expected a value, a list of values or {from, to, count}, got " + describe(node));
+  }
+  return range;
+}
+
+}  // namespace
+
+const char* parameter_key(SweepParameter parameter) {
+  switch (parameter) {
+    case SweepParameter::kAzimuth:
+      return "azimuth_deg";
+    case SweepParameter::kElevation:
+      return "elevation_deg";
+    case SweepParameter::kSpeed:
+      return "speed";
+    case SweepParameter::kOffset:
+      return "offset";
+    case SweepParameter::kMesh:
+      return "mesh";
+    case SweepParameter::kSize:
+      return "size";
+    case SweepParameter::kRho0:
+      return "rho0";
+    case SweepParameter::kGain:
+      return "gain";
+    case SweepParameter::kQ0:
+      return "q0";
+  }
+  return "?";
+}
+
+Sweep load_sweep(const fs::path& path) {
+  const std::string file = path.string();
+  std::error_code error;
+  if (!fs::exists(path, error)) throw ScenarioError(file + ": no such sweep file");
+  if (!fs::is_regular_file(path, error)) throw ScenarioError(file + ": not a regular file");
+  if (fs::file_size(path, error) > kMaxSweepBytes) {
+    throw ScenarioError(file + ": larger than " + std::to_string(kMaxSweepBytes) +
+                        " bytes; a sweep file is expected to be small");
+  }
+  std::ifstream stream(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << stream.rdbuf();
+  const std::string content = buffer.str();
+  const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
+  const fs::path base_dir = fs::absolute(path).parent_path();
+
+  Sweep sweep;
+  sweep.file = file;
+  sweep.content_hash = yaml::fnv1a_hex(content);
+  MapReader top(file, root, "");
+  sweep.name = top.text("name", path.stem().string());
+  if (sweep.name.empty()) top.fail_at_key("name", "expected a non-empty name");
+  sweep.description = top.text("description", "");
+
+  if (!top.has("scenario")) top.fail_at_key("scenario", "required: the base scenario file");
+  const std::string base_file = resolve(base_dir, top.text("scenario", "")).string();
+  try {
+    sweep.base = load_scenario(base_file);
+  } catch (const ScenarioError& e) {
+    top.fail_at_key("scenario", e.what());
+  }
+  const Scenario& base = sweep.base;
+
+  sweep.modes = base.avoidance.modes;
+  const YAML::Node modes = top.take("modes");
+  if (modes.IsDefined()) {
+    if (!modes.IsSequence() || modes.size() == 0) {
+      top.fail(modes, "modes", "expected a non-empty list of modes, got " + describe(modes));
+    }
+    sweep.modes.clear();
+    for (const YAML::Node& m : modes) {
+      const AvoidanceMode mode = *core::parse_avoidance_mode(
+          top.choice_of(m, "modes", {"none", "unprojected", "projected", "full"}));
+      if (std::find(sweep.modes.begin(), sweep.modes.end(), mode) != sweep.modes.end()) {
+        top.fail(m, "modes", std::string("duplicate mode ") + core::mode_name(mode));
+      }
+      sweep.modes.push_back(mode);
+    }
+  }
+
+  if (top.has("obstacle")) {
+    const std::string name = top.text("obstacle", "");
+    sweep.obstacle = -1;
+    for (size_t i = 0; i < base.obstacles.size(); ++i) {
+      if (base.obstacles[i].name == name) sweep.obstacle = static_cast<int>(i);
+    }
+    if (sweep.obstacle < 0) {
+      top.fail_at_key("obstacle", "no obstacle named '" + name + "' in " + base_file);
+    }
+  }
+
+  const YAML::Node approach = top.take("approach");
+  if (approach.IsDefined()) {
+    if (base.obstacles.empty()) top.fail_at_key("approach", base_file + " has no obstacle");
+    MapReader a(file, approach, "approach");
+    SweepApproach ap;
+    if (!a.has("target")) a.fail_at_key("target", "required: the point approached, [x, y, z] m");
+    ap.target = a.vector3("target", ap.target);
+    if (!a.has("distance")) a.fail_at_key("distance", "required: the start distance (m)");
+    const auto positive = [](double x) { return x > 0; };
+    ap.distance = a.number("distance", ap.distance, positive, "a distance > 0 (m)");
+    ap.travel = a.number("travel", ap.distance, positive, "a distance > 0 (m)");
+    ap.start = a.number(
+        "start", 0.0, [](double x) { return x >= 0; }, "a time >= 0 (s)");
+    ap.azimuth_deg = a.number("azimuth_deg", ap.azimuth_deg);
+    ap.elevation_deg = a.number(
+        "elevation_deg", ap.elevation_deg, [](double x) { return x >= -90 && x <= 90; },
+        "an elevation in [-90, 90] (deg)");
+    ap.speed = a.number("speed", ap.speed, positive, "a speed > 0 (m/s)");
+    a.finish();
+    sweep.approach = ap;
+  }
+
+  const YAML::Node sample = top.take("sample");
+  if (sample.IsDefined()) {
+    MapReader s(file, sample, "sample");
+    sweep.random = s.choice("type", "grid", {"grid", "random"}) == "random";
+    if (sweep.random) {
+      if (!s.has("count")) s.fail_at_key("count", "required for a random sample");
+      if (!s.has("seed")) s.fail_at_key("seed", "required for a random sample");
+      sweep.count = static_cast<int>(s.number(
+          "count", 0, [](double x) { return x >= 1 && x <= kMaxVariants && x == std::floor(x); },
+          "a whole number in [1, " + std::to_string(kMaxVariants) + "]"));
+      sweep.seed = static_cast<std::uint64_t>(s.number(
+          "seed", 0, [](double x) { return x >= 0 && x < 0x1.0p53 && x == std::floor(x); },
+          "a whole number >= 0"));
+    }
+    s.finish();
+  }
+
+  const YAML::Node parameters = top.take("parameters");
+  if (!parameters.IsDefined()) top.fail_at_key("parameters", "required: what the sweep varies");
+  {
+    MapReader p(file, parameters, "parameters");
+    for (SweepParameter parameter : kAll) {
+      const YAML::Node node = p.take(parameter_key(parameter));
+      if (!node.IsDefined()) continue;
+      if (changes_obstacle(parameter) && base.obstacles.empty()) {
+        p.fail(node, parameter_key(parameter), base_file + " has no obstacle to change");
+      }
+      if ((parameter == SweepParameter::kAzimuth || parameter == SweepParameter::kElevation) &&
+          !sweep.approach) {
+        p.fail(node, parameter_key(parameter),
+               "needs an `approach` block (the target and distance the direction refers to)");
+      }
+      if (parameter == SweepParameter::kSpeed && !sweep.approach) {
+        const ObstacleMotion& motion = base.obstacles[sweep.obstacle].motion;
+        if (motion.kind != MotionKind::kLinear || motion.velocity.norm() == 0) {
+          p.fail(node, "speed",
+                 "needs an `approach` block, or a linear motion of obstacle '" +
+                     base.obstacles[sweep.obstacle].name + "' to rescale");
+        }
+      }
+      sweep.ranges.push_back(read_range(p, node, parameter, sweep, base_dir));
+    }
+    p.finish();
+    if (sweep.ranges.empty()) {
+      p.fail(parameters, "",
+             "expected at least one of azimuth_deg, elevation_deg, speed, offset, "
+             "mesh, size, rho0, gain, q0");
+    }
+    if (!sweep.random) {
+      double size = 1;
+      for (const SweepRange& range : sweep.ranges)
+        size *= static_cast<double>(range.values.size());
+      if (size > kMaxVariants) {
+        p.fail(parameters, "",
+               "the grid has " + std::to_string(static_cast<long long>(size)) +
+                   " variants, more than " + std::to_string(kMaxVariants) +
+                   " (use a random sample)");
+      }
+    }
+  }
+  top.finish();
+  return sweep;
+}
+
+size_t sweep_size(const Sweep& sweep) {
+  if (sweep.random) return static_cast<size_t>(sweep.count);
+  size_t size = 1;
+  for (const SweepRange& range : sweep.ranges)
+    size *= range.values.size();
+  return size;
+}
+
+std::vector<std::vector<SweepValue>> sweep_points(const Sweep& sweep) {
+  const size_t size = sweep_size(sweep);
+  std::vector<std::vector<SweepValue>> points(size, std::vector<SweepValue>(sweep.ranges.size()));
+  if (!sweep.random) {
+    for (size_t i = 0; i < size; ++i) {
+      size_t rest = i;
+      for (size_t k = sweep.ranges.size(); k-- > 0;) {
+        const std::vector<SweepValue>& values = sweep.ranges[k].values;
+        points[i][k] = values[rest % values.size()];
+        rest /= values.size();
+      }
+    }
+    return points;
+  }
+  for (size_t k = 0; k < sweep.ranges.size(); ++k) {
+    const SweepRange& range = sweep.ranges[k];
+    std::seed_seq seeds{static_cast<std::uint32_t>(sweep.seed & 0xffffffffu),
+                        static_cast<std::uint32_t>(sweep.seed >> 32),
+                        static_cast<std::uint32_t>(range.parameter)};
+    std::mt19937_64 rng(seeds);
+    for (size_t i = 0; i < size; ++i) {
+      const double u = unit_interval(rng);
+      if (range.from) {
+        SweepValue v;
+        v.number = *range.from + (*range.to - *range.from) * u;
+        v.cell = number_cell(v.number);
+        points[i][k] = v;
+      } else {
+        const size_t n = range.values.size();
+        points[i][k] = range.values[std::min(n - 1, static_cast<size_t>(u * n))];
+      }
+    }
+  }
+  return points;
+}
+
+Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index) {
+  Scenario s = sweep.base;
+  const size_t total = sweep_size(sweep);
+  const int width = std::max<int>(4, static_cast<int>(std::to_string(total - 1).size()));
+  std::string number = std::to_string(index);
+  number.insert(0, static_cast<size_t>(std::max(0, width - static_cast<int>(number.size()))), '0');
+  s.name = sweep.name + "_" + number;
+  s.avoidance.modes = sweep.modes;
+  s.expect.clear();
+
+  std::optional<SweepApproach> approach = sweep.approach;
+  std::optional<double> speed, size;
+  std::optional<Eigen::Vector3d> offset;
+  std::optional<std::string> mesh;
+  for (size_t k = 0; k < sweep.ranges.size(); ++k) {
+    const SweepValue& v = point[k];
+    switch (sweep.ranges[k].parameter) {
+      case SweepParameter::kAzimuth:
+        approach->azimuth_deg = v.number;
+        break;
+      case SweepParameter::kElevation:
+        approach->elevation_deg = v.number;
+        break;
+      case SweepParameter::kSpeed:
+        speed = v.number;
+        break;
+      case SweepParameter::kOffset:
+        offset = Eigen::Vector3d(v.vector);
+        break;
+      case SweepParameter::kMesh:
+        mesh = v.path;
+        break;
+      case SweepParameter::kSize:
+        size = v.number;
+        break;
+      case SweepParameter::kRho0:
+        s.controller.field.rho0 = v.number;
+        break;
+      case SweepParameter::kGain:
+        s.controller.field.gain = v.number;
+        break;
+      case SweepParameter::kQ0:
+        s.robot.q0 = v.vector;
+        break;
+    }
+  }
+  if (s.obstacles.empty()) return s;
+  ObstacleSpec& o = s.obstacles[static_cast<size_t>(sweep.obstacle)];
+  if (mesh || size) {
+    if (mesh) o.mesh_path = *mesh;
+    if (size) o.scale *= *size;
+    collision::MeshLoadOptions options;
+    options.scale = o.scale;
+    o.mesh = collision::load_mesh(o.mesh_path, options);
+  }
+  if (approach) {
+    const Eigen::Vector3d d = direction_from(approach->azimuth_deg, approach->elevation_deg);
+    const double v = speed.value_or(approach->speed);
+    o.pose.translation() =
+        approach->target + offset.value_or(Eigen::Vector3d::Zero()) + approach->distance * d;
+    o.motion = ObstacleMotion{};
+    o.motion.kind = MotionKind::kLinear;
+    o.motion.velocity = -v * d;
+    o.motion.start_time = approach->start;
+    o.motion.stop_time = approach->start + approach->travel / v;
+    return s;
+  }
+  if (offset) {
+    o.pose.translation() += *offset;
+    for (Eigen::Vector3d& p : o.motion.positions)
+      p += *offset;
+  }
+  if (speed) {
+    const double old_speed = o.motion.velocity.norm();
+    o.motion.velocity *= *speed / old_speed;
+    if (std::isfinite(o.motion.stop_time)) {
+      o.motion.stop_time =
+          o.motion.start_time + (o.motion.stop_time - o.motion.start_time) * old_speed / *speed;
+    }
+  }
+  return s;
+}
+
+std::vector<std::string> sweep_columns(const Sweep& sweep) {
+  std::vector<std::string> columns;
+  for (const SweepRange& range : sweep.ranges)
+    columns.push_back(std::string("sweep.") + parameter_key(range.parameter));
+  return columns;
+}
+
+}  // namespace nsq::app

@@ -1,0 +1,72 @@
+#pragma once
+// Statistics over a sweep's runs: per mode the distribution of the main metrics, and paired
+// comparisons of one mode against another on the same variants (projected against
+// unprojected): win rates and median ratios. Computed from summary.csv's rows, so that a merge
+// of shards gives the same numbers as the full run.
+
+#include <string>
+#include <vector>
+
+#include "app/summary_table.hpp"
+
+namespace nsq::app {
+
+/// What the statistics need of one run.
+struct RunMetrics {
+  std::string variant;  ///< pairs runs across modes (the scenario name)
+  std::string mode;
+  bool ok = true;             ///< false: the run did not happen; no metrics
+  bool reached_zone = false;  ///< a link came within ρ_0 (the field had work to do)
+  double min_clearance_m = 0.0;
+  double peak_force_N = 0.0;
+  double force_impulse_Ns = 0.0;
+  double ee_pos_drift_max_m = 0.0;
+  int contact_steps = 0;
+};
+
+/// The rows of a summary table as metrics.
+std::vector<RunMetrics> metrics_from_table(const SummaryTable& table);
+
+struct Statistic {
+  int n = 0;
+  double mean = 0.0, median = 0.0, min = 0.0, max = 0.0;  ///< 0 when n = 0
+};
+/// Mean, median (mean of the middle two for an even count), min and max.
+Statistic describe_values(std::vector<double> values);
+
+struct ModeAggregate {
+  std::string mode;
+  int runs = 0;          ///< rows of the mode
+  int failed = 0;        ///< of which did not run (left out of the statistics)
+  int contact_runs = 0;  ///< of which the obstacle touched the arm
+  Statistic min_clearance_m, peak_force_N, force_impulse_Ns, ee_pos_drift_max_m;
+};
+/// One aggregate per mode, in order of first appearance.
+std::vector<ModeAggregate> aggregate_by_mode(const std::vector<RunMetrics>& runs);
+
+/// One metric compared over the active pairs: a win is the mode being better (larger
+/// clearance; smaller force or impulse), a tie equal within 1 ppm.
+struct PairedMetric {
+  int wins = 0, ties = 0, losses = 0;
+  double win_rate = 0.0;      ///< wins / active pairs (0 when there are none)
+  int ratio_count = 0;        ///< pairs whose ratio is defined (both values > 0)
+  double median_ratio = 0.0;  ///< median of mode / baseline over those (0 when none)
+};
+
+struct PairedComparison {
+  std::string mode, baseline;
+  int pairs = 0;         ///< variants run without failure in both modes
+  int active_pairs = 0;  ///< of which a link came within ρ_0 in either (identical otherwise)
+  PairedMetric min_clearance_m, peak_force_N, force_impulse_Ns;
+};
+PairedComparison compare_paired(const std::vector<RunMetrics>& runs, const std::string& mode,
+                                const std::string& baseline);
+
+/// aggregate.csv and paired.csv.
+std::string aggregate_csv(const std::vector<ModeAggregate>& aggregates);
+std::string paired_csv(const PairedComparison& comparison);
+/// The same as a Markdown report with a title.
+std::string sweep_markdown(const std::string& title, const std::vector<ModeAggregate>& aggregates,
+                           const PairedComparison& comparison);
+
+}  // namespace nsq::app

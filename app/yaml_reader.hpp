@@ -1,0 +1,85 @@
+#pragma once
+// Strict reading of YAML mappings for the tool's input files (scenarios, sweeps): every key
+// must be known and used once, every value is checked for type and range, and every error
+// reads `FILE:LINE: path.key: what was expected (got ...)`. Internal to app/ (yaml-cpp types).
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "app/scenario.hpp"  // ScenarioError
+
+namespace nsq::app::yaml {
+
+/// FNV-1a 64 of `bytes`, as 16 hex digits.
+std::string fnv1a_hex(const std::string& bytes);
+
+/// "nothing", "'scalar'", "a list", "a mapping": what a value is, for error messages.
+std::string describe(const YAML::Node& node);
+
+/// Nesting levels of a document (a scalar is 0).
+int depth_of(const YAML::Node& node);
+
+/// Parses `content` (the text of `file`), failing with `FILE:LINE: invalid YAML: ...` or
+/// when nested deeper than `max_depth` levels.
+YAML::Node parse_document(const std::string& content, const std::string& file, int max_depth);
+
+/// Reads one YAML mapping strictly: every key must be consumed, and each value is checked for
+/// type and range. Errors are ScenarioErrors `FILE:LINE: path.key: what was expected (got ...)`.
+class MapReader {
+ public:
+  /// `path` is the mapping's key path in the document ("" at the top level).
+  MapReader(const std::string& file, const YAML::Node& node, std::string path);
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
+                         const std::string& what) const;
+  /// Fails at the line of `key`, or of the mapping when the key is absent.
+  [[noreturn]] void fail_at_key(const std::string& key, const std::string& what) const;
+
+  /// `path.key`, or the path alone for an empty key.
+  std::string qualified(const std::string& key) const;
+  bool has(const std::string& key) const { return keys_.count(key) > 0; }
+  /// Line (1-based) of `key`, or of the mapping when absent.
+  int line_of(const std::string& key) const;
+
+  /// The value under `key`, marked as used; an undefined node when absent.
+  YAML::Node take(const std::string& key);
+
+  double number(const std::string& key, double fallback,
+                const std::function<bool(double)>& valid = nullptr,
+                const std::string& expected = "");
+  double number_of(const YAML::Node& value, const std::string& key,
+                   const std::function<bool(double)>& valid, const std::string& expected) const;
+  bool boolean(const std::string& key, bool fallback);
+  std::string text(const std::string& key, const std::string& fallback);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed);
+  std::string choice_of(const YAML::Node& value, const std::string& key,
+                        const std::vector<std::string>& allowed) const;
+  /// A list of `size` numbers (size < 0: any length ≥ 1).
+  Eigen::VectorXd vector_of(const YAML::Node& value, const std::string& key, int size,
+                            const std::function<bool(double)>& valid = nullptr,
+                            const std::string& expected = "") const;
+  Eigen::Vector3d vector3(const std::string& key, const Eigen::Vector3d& fallback);
+
+  /// Rejects keys that were never taken, naming the allowed ones.
+  void finish() const;
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string file_;
+  YAML::Node node_;
+  std::string path_;
+  std::map<std::string, int> keys_;
+  std::set<std::string> used_;
+};
+
+}  // namespace nsq::app::yaml

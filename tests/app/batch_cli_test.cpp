@@ -1,0 +1,214 @@
+// The batch, sweep, merge and check commands of the nsq binary: one row per scenario and mode,
+// a malformed file named while the others complete, shards merged into the full run's bytes,
+// expectations checked.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace nsq::app {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_nsq;
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+size_t lines(const std::string& text) {
+  return std::count(text.begin(), text.end(), '\n');
+}
+
+class BatchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("nsq_batch_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A short approach of link 4 (0.4 s), with an optional expect block.
+  std::string write(const std::string& name, double y, const std::string& expect = "") {
+    const fs::path path = dir_ / (name + ".yaml");
+    std::ofstream(path) << "name: " << name
+                        << "\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
+                           "1.5707963267948966, 0.7853981633974483]\n"
+                           "simulation: {duration: 0.4}\n"
+                           "obstacles:\n  - mesh: "
+                        << test::source_path("assets/obstacles/sphere.obj")
+                        << "\n    pose: {position: [-0.1026, " << y
+                        << ", 0.6148]}\n    motion: {type: linear, velocity: [0, 0.1, 0]}\n"
+                        << expect;
+    return path.string();
+  }
+
+  std::string three() {
+    return write("a", -0.30) + " " + write("b", -0.28) + " " + write("c", -0.26);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BatchCli, WritesOneRowPerScenarioAndMode) {
+  const auto result =
+      run_nsq("batch " + three() + " --modes none,unprojected,projected --jobs 2 --out " +
+              (dir_ / "out").string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  const std::string csv = read(dir_ / "out" / "summary.csv");
+  EXPECT_EQ(lines(csv), 1u + 9u);
+  EXPECT_EQ(csv.rfind("run,status,scenario,mode,min_clearance_m,", 0), 0u) << csv;
+  EXPECT_EQ(csv.find("wall_time_s"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "b" / "unprojected" / "timeseries.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "batch.json"));
+  // The table and a progress line per run (stdout is not a terminal here).
+  EXPECT_NE(result.output.find("[9/9]"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("min clear [mm]"), std::string::npos);
+}
+
+TEST_F(BatchCli, AMalformedFileIsNamedAndTheOthersComplete) {
+  const std::string bad = test::source_path("tests/data/scenarios/bad/negative_dt.yaml");
+  const auto result = run_nsq("batch " + write("a", -0.30) + " " + bad + " " + write("b", -0.28) +
+                              " --jobs 2 --out " + (dir_ / "out").string());
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find(bad + ":4: simulation.dt:"), std::string::npos) << result.output;
+  const std::string csv = read(dir_ / "out" / "summary.csv");
+  EXPECT_EQ(lines(csv), 1u + 5u) << csv;  // a and b in two modes, the bad file once
+  size_t ok = 0;
+  for (size_t at = csv.find(",ok,"); at != std::string::npos; at = csv.find(",ok,", at + 1))
+    ++ok;
+  EXPECT_EQ(ok, 4u);
+  EXPECT_NE(csv.find(",invalid,negative_dt,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "b" / "projected" / "summary.json"));
+}
+
+TEST_F(BatchCli, ARunThatFailsExitsOneAndTheOthersComplete) {
+  // A file where a run's output folder should be makes that run fail while it writes.
+  fs::create_directories(dir_ / "out");
+  std::ofstream(dir_ / "out" / "b") << "in the way\n";
+  const auto result = run_nsq("batch " + write("a", -0.30) + " " + write("b", -0.28) +
+                              " --jobs 2 --out " + (dir_ / "out").string());
+  EXPECT_EQ(result.status, 1) << result.output;
+  EXPECT_NE(result.output.find("b.yaml (unprojected): error:"), std::string::npos) << result.output;
+  const std::string csv = read(dir_ / "out" / "summary.csv");
+  EXPECT_NE(csv.find(",failed,b,projected,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",ok,a,projected,"), std::string::npos) << csv;
+}
+
+TEST_F(BatchCli, ShardsMergedGiveTheFullRunByteForByte) {
+  const std::string files = three() + " " +
+                            test::source_path("tests/data/scenarios/bad/negative_dt.yaml") +
+                            " --modes none,projected";
+  const std::string full = (dir_ / "full").string();
+  const std::string s0 = (dir_ / "s0").string(), s1 = (dir_ / "s1").string();
+  EXPECT_EQ(run_nsq("batch " + files + " --jobs 2 --out " + full).status, 2);
+  EXPECT_EQ(run_nsq("batch " + files + " --jobs 1 --shard 0/2 --out " + s0).status, 2);
+  EXPECT_EQ(run_nsq("batch " + files + " --jobs 1 --shard 1/2 --out " + s1).status, 2);
+  EXPECT_LT(lines(read(dir_ / "s0" / "summary.csv")), lines(read(dir_ / "full" / "summary.csv")));
+  const auto merged = run_nsq("merge " + s1 + " " + s0 + " --out " + (dir_ / "m").string());
+  EXPECT_EQ(merged.status, 2) << merged.output;  // as the full run: one file is invalid
+  EXPECT_EQ(read(dir_ / "m" / "summary.csv"), read(dir_ / "full" / "summary.csv"));
+  EXPECT_EQ(read(dir_ / "m" / "batch.json"), read(dir_ / "full" / "batch.json"));
+}
+
+TEST_F(BatchCli, MergeRefusesIncompleteOrForeignShards) {
+  const std::string files = three() + " --modes projected";
+  const std::string s0 = (dir_ / "s0").string();
+  ASSERT_EQ(run_nsq("batch " + files + " --shard 0/2 --out " + s0).status, 0);
+  const auto missing = run_nsq("merge " + s0 + " --out " + (dir_ / "m").string());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("shard 1/2 is missing"), std::string::npos) << missing.output;
+  const auto twice = run_nsq("merge " + s0 + " " + s0 + " --out " + (dir_ / "m").string());
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
+  const std::string other = (dir_ / "other").string();
+  ASSERT_EQ(
+      run_nsq("batch " + write("d", -0.3) + " --modes projected --shard 1/2 --out " + other).status,
+      0);
+  const auto foreign = run_nsq("merge " + s0 + " " + other + " --out " + (dir_ / "m").string());
+  EXPECT_EQ(foreign.status, 2);
+  EXPECT_NE(foreign.output.find("not a shard of the same batch"), std::string::npos)
+      << foreign.output;
+}
+
+TEST_F(BatchCli, BadShardIsAUsageError) {
+  const auto result =
+      run_nsq("batch " + write("a", -0.3) + " --shard 2/2 --out " + (dir_ / "out").string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("--shard"), std::string::npos) << result.output;
+}
+
+TEST_F(BatchCli, CheckPassesFailsAndNeedsAnExpectBlock) {
+  const std::string pass = write("pass", -0.30,
+                                 "expect:\n  - {modes: [projected], contact: false, "
+                                 "reaches_zone: true}\n");
+  const std::string fail =
+      write("fail", -0.30, "expect: {modes: [projected], min_clearance_above: 1.0}\n");
+  const std::string none = write("none", -0.30);
+  auto result = run_nsq("check " + pass);
+  EXPECT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("2 of 2 expectations hold"), std::string::npos) << result.output;
+  result = run_nsq("check " + pass + " " + fail);
+  EXPECT_EQ(result.status, 1) << result.output;
+  EXPECT_NE(result.output.find("FAIL  projected    min_clearance_above"), std::string::npos)
+      << result.output;
+  result = run_nsq("check " + none);
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("none.yaml: no expect block"), std::string::npos) << result.output;
+}
+
+TEST_F(BatchCli, SweepWritesStatisticsAndItsShardsMerge) {
+  std::ofstream(dir_ / "base.yaml")
+      << "name: base\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
+         "1.5707963267948966, 0.7853981633974483]\n"
+         "simulation: {duration: 0.4}\nobstacles:\n  - mesh: "
+      << test::source_path("assets/obstacles/sphere.obj") << "\n";
+  std::ofstream(dir_ / "sweep.yaml")
+      << "name: small\nscenario: base.yaml\n"
+         "approach: {target: [-0.1026, -0.1292, 0.6148], distance: 0.2, start: 0}\n"
+         "parameters:\n  azimuth_deg: [-90, 180]\n  speed: [0.1, 0.2]\n";
+  const std::string sweep = (dir_ / "sweep.yaml").string();
+  const auto full = run_nsq("sweep " + sweep + " --jobs 2 --out " + (dir_ / "full").string());
+  ASSERT_EQ(full.status, 0) << full.output;
+  EXPECT_NE(full.output.find("small: 4 variants x 2 modes = 8 runs"), std::string::npos)
+      << full.output;
+  EXPECT_NE(full.output.find("## projected against unprojected"), std::string::npos);
+  const std::string csv = read(dir_ / "full" / "summary.csv");
+  EXPECT_EQ(lines(csv), 9u);
+  EXPECT_NE(csv.find(",sweep.azimuth_deg,sweep.speed,error\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("small_0003"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "full" / "small_0002" / "projected" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "full" / "small_0002" / "projected" / "timeseries.csv"));
+  for (const std::string shard : {"0/3", "1/3", "2/3"}) {
+    const std::string out = (dir_ / ("s" + shard.substr(0, 1))).string();
+    ASSERT_EQ(run_nsq("sweep " + sweep + " --jobs 1 --shard " + shard + " --out " + out).status, 0);
+  }
+  const auto merged = run_nsq("merge " + (dir_ / "s0").string() + " " + (dir_ / "s1").string() +
+                              " " + (dir_ / "s2").string() + " --out " + (dir_ / "m").string());
+  ASSERT_EQ(merged.status, 0) << merged.output;
+  for (const char* file :
+       {"summary.csv", "batch.json", "aggregate.csv", "paired.csv", "report.md"}) {
+    EXPECT_EQ(read(dir_ / "m" / file), read(dir_ / "full" / file)) << file;
+  }
+}
+
+TEST(BatchCliHelp, EveryNewCommandHasHelp) {
+  for (const std::string command : {"batch", "sweep", "merge", "check"}) {
+    const auto result = run_nsq(command + " --help");
+    EXPECT_EQ(result.status, 0) << command;
+    EXPECT_NE(result.output.find("Usage"), std::string::npos) << command << result.output;
+  }
+}
+
+}  // namespace
+}  // namespace nsq::app
