@@ -121,7 +121,9 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau += h_plus_g;
 
   // Null space: joint damping plus one term per link-obstacle pair within ρ_0.
-  data.projector = nullspace_projector(options.projector, data.j_p, a, options.projector_options);
+  ProjectorOptions projector_options = options.projector_options;
+  projector_options.task_singular_values = false;  // nothing below reads J_P's σ
+  data.projector = nullspace_projector(options.projector, data.j_p, a, projector_options);
   data.tau_null = -options.null_damping * v;
   data.tau_secondary.setZero();
   data.active.clear();

@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 #include "core/pseudo_inverse.hpp"
 
@@ -21,22 +22,33 @@ void fix_sign(Eigen::MatrixBase<Derived>&& v) {
   if (v(largest) < 0.0) v = -v;
 }
 
-// Full row rank, certified: J_Pᵀ = Q [R; 0] by Householder QR, J_P's singular values from the
-// eigenvalues of Rᵀ R = J_P J_Pᵀ, null(J_P) = the last n − m_P columns of Q. False (nothing
-// set) when J_P is wide of n or some σ is below `min_ratio` of the largest.
-bool full_rank_basis(const JointTaskMatrix& j_p_transpose, double min_ratio,
+// Full row rank, certified: J_Pᵀ = Q [R; 0] by Householder QR, null(J_P) = the last n − m_P
+// columns of Q. False (nothing set) when J_P is wide of n or some σ is below `min_ratio` of the
+// largest. With Rᵀ R = J_P J_Pᵀ, σ_max ≤ ‖R‖_F and σ_min ≥ 1/‖R⁻¹‖_F, so ‖R‖_F ‖R⁻¹‖_F <
+// 1/min_ratio certifies the ratio without decomposing anything (a triangular inverse, a tenth
+// of the eigenvalues' cost); only when that bound (at most m_P times pessimistic) fails, or
+// when the singular values are asked for, are they computed, from the eigenvalues of Rᵀ R.
+bool full_rank_basis(const JointTaskMatrix& j_p_transpose, double min_ratio, bool singular_values,
                      NullSpaceProjector& projector) {
   const int n = static_cast<int>(j_p_transpose.rows());
   const int m = static_cast<int>(j_p_transpose.cols());
   if (m > n || !(min_ratio < 1.0)) return false;
   const Eigen::HouseholderQR<JointTaskMatrix> qr(j_p_transpose);
-  TaskMatrix r = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
-  TaskMatrix gram(m, m);
-  gram.noalias() = r.transpose() * r;
-  const Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen(gram, Eigen::EigenvaluesOnly);
-  const TaskVector& lambda = eigen.eigenvalues();  // ascending
-  if (!(lambda[0] > min_ratio * min_ratio * lambda[m - 1])) return false;
-  projector.task_sigma = lambda.reverse().cwiseSqrt();
+  const TaskMatrix r = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+  TaskMatrix r_inverse = TaskMatrix::Identity(m, m);
+  r.triangularView<Eigen::Upper>().solveInPlace(r_inverse);
+  const double bound = r.squaredNorm() * r_inverse.squaredNorm();  // ≥ (σ_max/σ_min)²
+  const bool certified = std::isfinite(bound) && bound * min_ratio * min_ratio < 1.0;
+  if (singular_values || !certified) {
+    TaskMatrix gram(m, m);
+    gram.noalias() = r.transpose() * r;
+    const Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen(gram, Eigen::EigenvaluesOnly);
+    const TaskVector& lambda = eigen.eigenvalues();  // ascending
+    if (!(lambda[0] > min_ratio * min_ratio * lambda[m - 1])) return false;
+    projector.task_sigma = lambda.reverse().cwiseSqrt();
+  } else {
+    projector.task_sigma.resize(0);
+  }
   projector.task_rank = m;
   const int d = n - m;
   projector.joint_basis.setZero(n, d);
@@ -59,7 +71,7 @@ NullSpaceProjector task_basis(ProjectorKind kind, const Eigen::Ref<const Eigen::
   projector.task_dimension = m;
   const double min_ratio =
       std::max(options.qr_min_sigma_ratio, 2.0 * options.relative_rank_tolerance);
-  if (!full_rank_basis(j_p_transpose, min_ratio, projector)) {
+  if (!full_rank_basis(j_p_transpose, min_ratio, options.task_singular_values, projector)) {
     const Eigen::JacobiSVD<JointTaskMatrix> svd(j_p_transpose, Eigen::ComputeFullU);
     projector.task_sigma = svd.singularValues();
     projector.task_rank = numerical_rank(projector.task_sigma, options.relative_rank_tolerance);

@@ -39,6 +39,10 @@ struct ProjectorOptions {
   /// of J_Pᵀ: under half the cost of the SVD, which is used otherwise, near singularities
   /// (dimensionless; ≥ 1 always takes the SVD).
   double qr_min_sigma_ratio = 1e-2;
+  /// Fill NullSpaceProjector::task_sigma. Off, a well-conditioned J_P's rank is certified by
+  /// a bound instead and task_sigma is left empty (the projector itself is the same); the
+  /// controller's tick, which never reads them, turns this off.
+  bool task_singular_values = true;
 };
 
 /// A null-space projector and its joint basis.
@@ -61,7 +65,9 @@ struct NullSpaceProjector {
   /// (n − r_P)-row matrix Qᵀ N_Pᵀ M have the same singular values and right singular vectors,
   /// which is how null_space_quality decomposes J_Nᵀ (eq. 8) cheaply.
   JointMatrix range_basis;
-  TaskVector task_sigma;   ///< singular values of J_P, descending (min(m_P, n) of them)
+  /// Singular values of J_P, descending (min(m_P, n) of them); empty when the options turned
+  /// task_singular_values off and J_P had full row rank.
+  TaskVector task_sigma;
   int task_dimension = 0;  ///< m_P, the rows of J_P
   int task_rank = 0;       ///< r_P, the numerical rank of J_P
 

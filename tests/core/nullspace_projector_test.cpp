@@ -182,6 +182,36 @@ TEST_F(PandaProjector, QrPathAgreesWithTheSvd) {
   EXPECT_GT(qr_taken, 50);  // most random poses are well conditioned
 }
 
+TEST_F(PandaProjector, WithoutSingularValuesTheProjectorIsTheSame) {
+  // task_singular_values = false certifies J_P's conditioning by ‖R‖_F ‖R⁻¹‖_F instead of
+  // its singular values: the same projector, and task_sigma empty exactly when J_P had full
+  // rank and the bound sufficed; near a singularity the same SVD as with them.
+  ProjectorOptions without;
+  without.task_singular_values = false;
+  int certified = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    random_state();
+    const NullSpaceProjector with_sigma = dynamic_projector(j_p, a);
+    const NullSpaceProjector fast = dynamic_projector(j_p, a, without);
+    ASSERT_EQ(fast.task_rank, with_sigma.task_rank);
+    EXPECT_TRUE(CompareMatrices(fast.transpose, with_sigma.transpose, 0.0)) << "trial " << trial;
+    EXPECT_TRUE(CompareMatrices(fast.joint_basis, with_sigma.joint_basis, 0.0));
+    if (fast.task_sigma.size() == 0) {
+      ++certified;
+      EXPECT_GT(with_sigma.task_sigma[5], 1e-2 * with_sigma.task_sigma[0]);
+    } else {
+      EXPECT_TRUE(CompareMatrices(fast.task_sigma, with_sigma.task_sigma, 0.0));
+    }
+  }
+  EXPECT_GT(certified, 100);  // the bound is at most 6 times pessimistic: it usually suffices
+  // A rank-5 J_P: no bound certifies it, and the SVD gives its singular values anyway.
+  Eigen::MatrixXd singular = j_p;
+  singular.row(5) = singular.row(4);
+  const NullSpaceProjector projector = dynamic_projector(singular, a, without);
+  EXPECT_EQ(projector.task_rank, 5);
+  EXPECT_EQ(projector.task_sigma.size(), 6);
+}
+
 TEST(PlanarProjector, NullVectorIsTheCrossProductOfATwoRowTask) {
   const Model model = load_urdf(test::source_path("tests/data/planar_3r.urdf"));
   Data data(model);
