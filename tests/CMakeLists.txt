@@ -18,6 +18,10 @@ target_compile_definitions(nsq_test_support INTERFACE
   NSQ_BINARY="$<TARGET_FILE:nsq>")
 target_link_libraries(nsq_test_support INTERFACE GTest::gtest Eigen3::Eigen)
 
+# Counts every heap allocation of the executable it is linked into (tests/allocation_counter.hpp).
+add_library(nsq_allocation_counter OBJECT allocation_counter.cpp)
+target_compile_options(nsq_allocation_counter PRIVATE ${NSQ_WARNINGS})
+
 # Python scripts run with Debian's interpreter (/usr/bin/python3), which has the Debian
 # packages the tests use (python3-pykdl), whatever python3 comes first on PATH.
 find_program(NSQ_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

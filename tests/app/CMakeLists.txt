@@ -1,4 +1,4 @@
-nsq_add_unit_test(app_world_test SOURCES world_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_world_test SOURCES world_test.cpp LIBS nsq::app nsq_allocation_counter)
 nsq_add_unit_test(app_inspect_test SOURCES inspect_test.cpp LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_inspect_test nsq)
 nsq_add_unit_test(app_scenario_test SOURCES scenario_test.cpp LIBS nsq::app)
@@ -17,7 +17,8 @@ nsq_add_unit_test(app_inspect_distances_test SOURCES inspect_distances_test.cpp
   LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_inspect_distances_test nsq)
 # Wraps malloc to count every allocation of a closed-loop tick: keep it alone in its binary.
-nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp
+  LIBS nsq::app nsq_allocation_counter)
 
 # Batches, sweeps and expectations.
 nsq_add_unit_test(app_summary_table_test SOURCES summary_table_test.cpp LIBS nsq::app)

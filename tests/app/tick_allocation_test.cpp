@@ -1,97 +1,32 @@
 // A closed-loop tick allocates nothing in steady state (DESIGN.md §2): the scene query, the
 // controller, the Bullet step and the obstacles' motion (app::ClosedLoop::tick), and the run
-// loop's metrics and time-series logging around it (app::run_scenario). glibc's allocator is
-// wrapped for this whole executable, as in tests/core/no_allocation_test.cpp: operator new
-// (the standard library, FCL) and Bullet's btAlignedAlloc both end in malloc, so every heap
-// allocation of the libraries as compiled is seen. Counting is switched on only around the
-// code under test.
+// loop's metrics and time-series logging around it (app::run_scenario), counted by
+// tests/allocation_counter.hpp: operator new (the standard library, FCL) and Bullet's
+// btAlignedAlloc both end in the malloc it wraps, so every heap allocation of the libraries as
+// compiled is seen.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "allocation_counter.hpp"
 #include "app/closed_loop.hpp"
 #include "app/run.hpp"
 #include "test_support.hpp"
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NSQ_HAS_ASAN 1
-#endif
-#endif
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(NSQ_HAS_ASAN)
-#define NSQ_COUNT_ALLOCATIONS 1
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  count();
-  return __libc_realloc(pointer, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  count();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) noexcept {
-  count();
-  *pointer = __libc_memalign(alignment, size);
-  return *pointer != nullptr ? 0 : 12;  // ENOMEM
-}
-}
-#endif
 
 namespace nsq::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Allocations made while `body` runs.
-template <typename Body>
-long allocations_during(Body&& body) {
-#ifdef NSQ_COUNT_ALLOCATIONS
-  g_allocations = 0;
-  g_counting = true;
-  body();
-  g_counting = false;
-  return g_allocations.load();
-#else
-  body();
-  return 0;
-#endif
-}
+using test::allocations_during;
 
 class TickAllocation : public ::testing::Test {
  protected:
-  void SetUp() override {
-#ifndef NSQ_COUNT_ALLOCATIONS
-    GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
-#endif
-  }
+  void SetUp() override { NSQ_SKIP_WITHOUT_ALLOCATION_COUNTING(); }
 };
 
 TEST_F(TickAllocation, TheCounterSeesMallocAndNew) {

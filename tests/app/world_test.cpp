@@ -15,45 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "app/world.hpp"
 #include "collision/mesh.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf_loader.hpp"
 #include "test_support.hpp"
-
-// Allocation counting for SteadyStateStepDoesNotAllocate: glibc's allocator is wrapped for the
-// whole test executable (Bullet allocates through malloc/calloc, std containers through
-// operator new, which calls malloc). Counting is off except inside that test's measured loop.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NSQ_HAS_ASAN 1
-#endif
-#endif
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(NSQ_HAS_ASAN)
-#define NSQ_COUNT_ALLOCATIONS 1
-namespace {
-long g_allocations = 0;
-bool g_count_allocations = false;
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;
-void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-void* __libc_realloc(void* pointer, std::size_t size) noexcept;
-void* malloc(std::size_t size) noexcept {
-  if (g_count_allocations) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (g_count_allocations) ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  if (g_count_allocations) ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
 
 namespace nsq::app {
 namespace {
@@ -471,9 +439,7 @@ TEST(World, JointDampingActsAsViscousFriction) {
 }
 
 TEST(World, SteadyStateStepDoesNotAllocate) {
-#ifndef NSQ_COUNT_ALLOCATIONS
-  GTEST_SKIP() << "allocation counting needs glibc without a sanitizer";
-#else
+  NSQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   const core::Model& model = panda();
   core::Data data(model);
   World world(model);
@@ -501,14 +467,12 @@ TEST(World, SteadyStateStepDoesNotAllocate) {
   };
   for (int k = 0; k < 1000; ++k)
     tick();  // pairs, manifolds and solver rows come into being
-  g_allocations = 0;
-  g_count_allocations = true;
-  for (int k = 0; k < 1000; ++k)
-    tick();
-  g_count_allocations = false;
+  const long allocations = test::allocations_during([&] {
+    for (int k = 0; k < 1000; ++k)
+      tick();
+  });
   EXPECT_FALSE(world.contacts().empty());
-  EXPECT_EQ(g_allocations, 0);
-#endif
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(World, UnusableMeshThrowsMeshError) {

@@ -1,61 +1,19 @@
 // The scene query allocates nothing in steady state (DESIGN.md §2: no allocation inside the
-// control tick). This executable replaces the global operator new to count allocations, so it
-// is its own test binary.
+// control tick), counted by tests/allocation_counter.hpp.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "allocation_counter.hpp"
 #include "collision/scene.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf_loader.hpp"
 #include "test_support.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  ++g_allocations;
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-
 namespace nsq::collision {
 namespace {
 
 TEST(SceneQuery, AllocatesNothingInSteadyState) {
+  NSQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   const core::Model model = core::load_urdf(test::panda_urdf());
   std::vector<Shape> shapes;
   for (const std::string name : {"sphere", "box", "cylinder", "rock", "bracket", "torus"})
@@ -88,9 +46,8 @@ TEST(SceneQuery, AllocatesNothingInSteadyState) {
       obstacle_poses[o].translation() =
           link_poses[1 + o % 7].translation() + 0.25 * offset.normalized();
     }
-    const long before = g_allocations.load();
-    compute_distances(scene, data, link_poses, obstacle_poses, options);
-    const long used = g_allocations.load() - before;
+    const long used = test::allocations_during(
+        [&] { compute_distances(scene, data, link_poses, obstacle_poses, options); });
     bool penetrating = false;
     for (const LinkObstacleDistance& pair : data.pairs)
       penetrating = penetrating || (pair.computed && pair.distance <= 0);
@@ -103,18 +60,19 @@ TEST(SceneQuery, AllocatesNothingInSteadyState) {
 
 // The counter sees allocations: fcl::distance (the reference path) allocates on every call.
 TEST(SceneQuery, TheCounterSeesTheFclReferencePathAllocate) {
+  NSQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   const Geometry a(Shape::from_mesh(load_mesh(test::source_path("assets/obstacles/rock.obj"))));
   const Geometry b(Shape::box(Eigen::Vector3d::Constant(0.1)));
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation().x() = 0.3;
   DistanceOptions reference;
   reference.use_fcl_distance = true;
-  long before = g_allocations.load();
-  signed_distance(a, Eigen::Isometry3d::Identity(), b, X_WB, reference);
-  EXPECT_GT(g_allocations.load() - before, 0);
-  before = g_allocations.load();
-  signed_distance(a, Eigen::Isometry3d::Identity(), b, X_WB);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(test::allocations_during(
+                [&] { signed_distance(a, Eigen::Isometry3d::Identity(), b, X_WB, reference); }),
+            0);
+  EXPECT_EQ(
+      test::allocations_during([&] { signed_distance(a, Eigen::Isometry3d::Identity(), b, X_WB); }),
+      0);
 }
 
 }  // namespace

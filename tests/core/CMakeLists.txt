@@ -6,6 +6,7 @@ nsq_add_unit_test(core_nullspace_projector_test SOURCES nullspace_projector_test
 nsq_add_unit_test(core_null_space_quality_test SOURCES null_space_quality_test.cpp LIBS nsq::core)
 nsq_add_unit_test(core_singularity_test SOURCES singularity_test.cpp LIBS nsq::core)
 nsq_add_unit_test(core_projected_force_test SOURCES projected_force_test.cpp LIBS nsq::core)
-# Counts every malloc of the executable (glibc wrapper): keep it alone in its own binary.
-nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp LIBS nsq::core)
+# Counts every malloc of the executable: keep it alone in its own binary.
+nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp
+  LIBS nsq::core nsq_allocation_counter)
 nsq_add_unit_test(core_avoidance_controller_test SOURCES avoidance_controller_test.cpp LIBS nsq::core)

@@ -1,16 +1,15 @@
-// The per-tick null-space algorithms allocate nothing in steady state: glibc's allocator is
-// wrapped for this whole executable (Eigen allocates through malloc, std containers through
-// operator new, which calls malloc), and counting is switched on only around the calls under
-// test. This catches allocations anywhere in the production library as compiled, not only
-// Eigen's (EIGEN_RUNTIME_NO_MALLOC would need the library rebuilt with it and assertions on).
+// The per-tick null-space algorithms allocate nothing in steady state, counted by
+// tests/allocation_counter.hpp (glibc's allocator wrapped for the executable). This catches
+// allocations anywhere in the production library as compiled, not only Eigen's
+// (EIGEN_RUNTIME_NO_MALLOC would need the library rebuilt with it and assertions on).
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <atomic>
 #include <cstdlib>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "core/bounded_matrix.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
@@ -23,78 +22,14 @@
 #include "core/urdf_loader.hpp"
 #include "test_support.hpp"
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NSQ_HAS_ASAN 1
-#endif
-#endif
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(NSQ_HAS_ASAN)
-#define NSQ_COUNT_ALLOCATIONS 1
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  count();
-  return __libc_realloc(pointer, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  count();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) noexcept {
-  count();
-  *pointer = __libc_memalign(alignment, size);
-  return *pointer != nullptr ? 0 : 12;  // ENOMEM
-}
-}
-#endif
-
 namespace nsq::core {
 namespace {
 
-// Allocations made while `body` runs.
-template <typename Body>
-long allocations_during(Body&& body) {
-#ifdef NSQ_COUNT_ALLOCATIONS
-  g_allocations = 0;
-  g_counting = true;
-  body();
-  g_counting = false;
-  return g_allocations.load();
-#else
-  body();
-  return 0;
-#endif
-}
+using test::allocations_during;
 
 class NoAllocation : public ::testing::Test {
  protected:
-  void SetUp() override {
-#ifndef NSQ_COUNT_ALLOCATIONS
-    GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
-#endif
-  }
+  void SetUp() override { NSQ_SKIP_WITHOUT_ALLOCATION_COUNTING(); }
   Model model = load_urdf(test::panda_urdf());
   Data data{model};
   std::mt19937 rng{42};
