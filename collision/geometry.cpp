@@ -90,7 +90,7 @@ Eigen::Vector3d to_eigen(const ccd_vec3_t& v) {
 
 // Cube-map resolution of Part::seed_map, and the hull size from which it pays: a 642-vertex
 // sphere hull's walk from the six axis seeds takes ~10 steps of ~6 neighbours, from the map
-// one or two (BM_SceneQuery: 52k → see README "Performance"); small hulls walk little anyway.
+// one or two (BM_SceneQuery/3: 7.1 → 4.4 µs of CPU time); small hulls walk little anyway.
 constexpr int kSeedGrid = 8;
 constexpr int kSeedMapMinVertices = 64;
 
