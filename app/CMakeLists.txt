@@ -12,6 +12,7 @@ add_library(nsq_app
   batch.cpp
   sweep.cpp
   sweep_stats.cpp
+  plot.cpp
 )
 add_library(nsq::app ALIAS nsq_app)
 target_include_directories(nsq_app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -88,6 +88,7 @@ void ClosedLoop::restart() {
   for (size_t o = 0; o < scenario_.obstacles.size(); ++o)
     world_->set_obstacle_pose(static_cast<int>(o), obstacle_pose(scenario_.obstacles[o], 0.0));
   core::hold_current_pose(model_, ee_, control_, scenario_.robot.q0);
+  core::hold_tracking_origin(model_, options_.tracking, control_, scenario_.robot.q0);
   step_ = 0;
 }
 
@@ -129,7 +130,8 @@ void ClosedLoop::tick(bool every_pair) {
     proximities_.push_back(
         {pair.link, pair.obstacle, pair.distance, pair.p_link_W, pair.p_obstacle_W, pair.normal_W});
   }
-  // 4–5. Control.
+  // 4–5. Control (the tracking task's target moves with t).
+  control_.tracking.target_offset = options_.tracking.target_offset(t);
   core::compute_control_at_kinematics(model_, ee_, options_, control_, v_, proximities_);
   // 6. Step.
   world_->step(control_.tau);

@@ -8,6 +8,7 @@
 
 #include "app/batch_cli.hpp"
 #include "app/inspect.hpp"
+#include "app/plot.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "collision/mesh.hpp"
@@ -56,6 +57,11 @@ std::vector<nsq::core::AvoidanceMode> parse_modes(const std::string& text) {
   }
   if (modes.empty()) throw nsq::app::UsageError("--modes: expected at least one mode");
   return modes;
+}
+
+void print_figures(const std::vector<std::filesystem::path>& files) {
+  for (const std::filesystem::path& file : files)
+    std::cout << "wrote " << file.string() << "\n";
 }
 
 }  // namespace
@@ -108,6 +114,13 @@ int main(int argc, char** argv) {
                       "Output folder (default out/<scenario name>); writes MODE/timeseries.csv "
                       "and MODE/summary.json");
 
+  bool run_plot = false;
+  std::string plot_format = "png";
+  run_cmd->add_flag("--plot", run_plot, "Also write figures (as nsq plot) into OUT/MODE/figures");
+  run_cmd->add_option("--format", plot_format, "Figure format for --plot")
+      ->check(CLI::IsMember({"png", "svg"}))
+      ->capture_default_str();
+
   std::string compare_file, compare_modes, compare_out;
   CLI::App* compare_cmd =
       cli.add_subcommand("compare", "Run a scenario in several modes and print them side by side");
@@ -118,6 +131,24 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--out", compare_out,
                           "Output folder (default out/<scenario name>); writes comparison.json "
                           "and MODE/{timeseries.csv,summary.json}");
+
+  bool compare_plot = false;
+  compare_cmd->add_flag(
+      "--plot", compare_plot,
+      "Also write figures (as nsq plot) into OUT/figures, modes on the same axes");
+  compare_cmd->add_option("--format", plot_format, "Figure format for --plot")
+      ->check(CLI::IsMember({"png", "svg"}))
+      ->capture_default_str();
+
+  std::string plot_dir, plot_out;
+  CLI::App* plot_cmd = cli.add_subcommand(
+      "plot",
+      "Draw figures (gnuplot) of a run or compare output folder: every mode on the same axes");
+  plot_cmd->add_option("dir", plot_dir, "Output folder of nsq run or nsq compare")->required();
+  plot_cmd->add_option("--format", plot_format, "Figure format")
+      ->check(CLI::IsMember({"png", "svg"}))
+      ->capture_default_str();
+  plot_cmd->add_option("--out", plot_out, "Folder for the figures (default DIR/figures)");
 
   const nsq::app::BatchCommands batch_commands(cli);  // batch, sweep, merge, check
 
@@ -142,6 +173,9 @@ int main(int argc, char** argv) {
       const nsq::app::RunSummary summary = nsq::app::run_scenario(scenario, mode, options);
       std::cout << nsq::app::comparison_table({summary}) << "wrote " << options.out_dir.string()
                 << "/{timeseries.csv,summary.json}\n";
+      if (run_plot) {
+        print_figures(nsq::app::plot_directory(options.out_dir, {plot_format, {}, "gnuplot"}));
+      }
     } else if (*compare_cmd) {
       const nsq::app::Scenario scenario = nsq::app::load_scenario(compare_file);
       const std::filesystem::path out = compare_out.empty() ? "out/" + scenario.name : compare_out;
@@ -151,6 +185,9 @@ int main(int argc, char** argv) {
           nsq::app::compare_modes(scenario, modes, out);
       std::cout << nsq::app::comparison_table(summaries) << "wrote " << out.string()
                 << "/comparison.json\n";
+      if (compare_plot) print_figures(nsq::app::plot_directory(out, {plot_format, {}, "gnuplot"}));
+    } else if (*plot_cmd) {
+      print_figures(nsq::app::plot_directory(plot_dir, {plot_format, plot_out, "gnuplot"}));
     } else if (*validate_cmd) {
       const nsq::app::Scenario scenario = nsq::app::load_scenario(validate_file);
       std::string modes;
@@ -165,6 +202,9 @@ int main(int argc, char** argv) {
   } catch (const nsq::app::ScenarioError& error) {
     std::cerr << "nsq: " << error.what() << "\n";
     return 2;
+  } catch (const nsq::app::PlotError& error) {
+    std::cerr << "nsq: plot: " << error.what() << "\n";
+    return 1;
   } catch (const nsq::app::UsageError& error) {
     std::cerr << "nsq: " << error.what() << "\n";
     return 2;

@@ -16,6 +16,7 @@
 #include "collision/scene.hpp"
 #include "core/avoidance_controller.hpp"
 #include "core/kinematics.hpp"
+#include "core/response_metrics.hpp"
 
 namespace nsq::app {
 namespace {
@@ -76,6 +77,14 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   doc["first_contact_link"] = s.first_contact_link.empty()
                                   ? nlohmann::ordered_json(nullptr)
                                   : nlohmann::ordered_json(s.first_contact_link);
+  doc["rise_time_s"] = optional(s.rise_time_s);
+  doc["settling_time_s"] = optional(s.settling_time_s);
+  doc["rms_error_m"] = optional(s.rms_error_m);
+  doc["task_final_error_m"] = optional(s.task_final_error_m);
+  doc["task_quality_initial"] = optional(s.task_quality_initial);
+  doc["task_quality_min"] = optional(s.task_quality_min);
+  doc["task_manipulability_initial"] = optional(s.task_manipulability_initial);
+  doc["task_manipulability_min"] = optional(s.task_manipulability_min);
   doc["scenario_file"] = scenario.file;
   doc["scenario_hash"] = scenario.content_hash;
   doc["nsq_version"] = NSQ_VERSION;
@@ -95,6 +104,20 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
       {"sign_band", c.projection.sign_band},
       {"q0", vector_json(scenario.robot.q0)},
   };
+  const core::TrackingTaskOptions& task = c.tracking;
+  if (task.enabled()) {
+    doc["parameters"]["secondary_task"] = {
+        {"link", scenario.model.links[task.link].name},
+        {"point", {task.point.x(), task.point.y(), task.point.z()}},
+        {"axis", {task.axis.x(), task.axis.y(), task.axis.z()}},
+        {"kind", core::profile_name(task.profile)},
+        {"amplitude", task.amplitude},
+        {"period", task.period},
+        {"start_time", task.start_time},
+        {"kp", task.kp},
+        {"kv", task.kv},
+    };
+  }
   // Wall-clock measurements last: everything above is reproducible to the byte.
   doc["wall_time_s"] = s.wall_time_s;
   doc["realtime_factor"] = s.realtime_factor;
@@ -113,6 +136,15 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   const collision::Scene& scene = loop.scene();
   const collision::SceneData& scene_data = loop.scene_data();
   const core::ControllerData& control = loop.control();
+  const core::TrackingTaskOptions& task = scenario.controller.tracking;
+  const bool tracking = task.enabled();
+  // The tracking task's signals at every tick, for its response metrics.
+  std::vector<double> task_time, task_offset, task_error;
+  if (tracking) {
+    task_time.reserve(steps);
+    task_offset.reserve(steps);
+    task_error.reserve(steps);
+  }
 
   // The time series: a header, then one row per logged sample.
   std::string csv;
@@ -133,7 +165,14 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
       header += ",tau" + std::to_string(i + 1);
     for (int i = 0; i < n; ++i)
       header += ",tau_avoid" + std::to_string(i + 1);
-    header += ",contacts,saturated\n";
+    header += ",contacts,saturated";
+    if (tracking) {
+      header +=
+          ",target_pos,task_pos,task_err,task_x,task_y,task_z,task_raw_fx,task_raw_fy,"
+          "task_raw_fz,task_fx,task_fy,task_fz,task_quality,task_manipulability,task_dir_x,"
+          "task_dir_y,task_dir_z,task_angle_deg,basis_dot1,basis_dot2,basis_dot3,basis_cos";
+    }
+    header += "\n";
     csv = header;
     row_bound = 17 * (std::count(header.begin(), header.end(), ',') + 1) + 1;
   }
@@ -205,6 +244,21 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
       summary.avoidance_start_angle_deg = nearest->angle * 180.0 / M_PI;
     }
 
+    if (tracking) {
+      const core::TrackingState& track = control.tracking;
+      task_time.push_back(t);
+      task_offset.push_back(track.offset);
+      task_error.push_back(track.error);
+      if (k == 0) {
+        summary.task_quality_initial = track.quality;
+        summary.task_manipulability_initial = track.manipulability;
+      }
+      summary.task_quality_min =
+          std::min(summary.task_quality_min.value_or(INFINITY), track.quality);
+      summary.task_manipulability_min =
+          std::min(summary.task_manipulability_min.value_or(INFINITY), track.manipulability);
+    }
+
     if (log_now) {
       row.clear();
       char time[32];
@@ -239,6 +293,26 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
         put(row, control.tau_avoidance[i]);
       put(row, contacts);
       put(row, control.saturated ? 1 : 0);
+      if (tracking) {
+        const core::TrackingState& track = control.tracking;
+        put(row, track.target_offset);
+        put(row, track.offset);
+        put(row, track.error);
+        for (int i = 0; i < 3; ++i)
+          put(row, track.position[i]);
+        for (int i = 0; i < 3; ++i)
+          put(row, track.raw_force[i]);
+        for (int i = 0; i < 3; ++i)
+          put(row, track.applied_force[i]);
+        put(row, track.quality);
+        put(row, track.manipulability);
+        for (int i = 0; i < 3; ++i)
+          put(row, track.direction[i]);
+        put(row, track.angle * 180.0 / M_PI);
+        for (int i = 0; i < 3; ++i)
+          put(row, track.basis_dots[i]);
+        put(row, track.principal_cosine);
+      }
       row += "\n";
       csv += row;
     }
@@ -247,6 +321,18 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   summary.realtime_factor = summary.duration_s / summary.wall_time_s;
   summary.time_in_zone_s = zone_steps * dt;
+  if (tracking && !task_time.empty()) {
+    summary.task_final_error_m = task_error.back();
+    if (task.profile == core::TargetProfile::kStep) {
+      summary.rise_time_s =
+          core::rise_time(task_time, task_offset, task.start_time, task.amplitude);
+      summary.settling_time_s =
+          core::settling_time(task_time, task_offset, task.start_time, task.amplitude);
+    } else {
+      summary.rms_error_m =
+          core::rms_error(task_time, task_error, task.start_time + task.period, summary.duration_s);
+    }
+  }
   if (!ever_in_zone) {
     summary.recovery_time_s = 0.0;
   } else if (!in_zone) {
@@ -289,6 +375,7 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
   struct Row {
     const char* label;
     std::function<std::string(const RunSummary&)> value;
+    bool tracking = false;  ///< a metric of the secondary tracking task
   };
   const auto number = [](double x, const char* format) {
     char text[48];
@@ -316,6 +403,35 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
       {"contact steps", [&](const RunSummary& s) { return std::to_string(s.contact_steps); }},
       {"saturated steps", [&](const RunSummary& s) { return std::to_string(s.saturated_steps); }},
       {"min quality Q", [&](const RunSummary& s) { return optional(s.min_quality, "%.5f"); }},
+      {"rise time [s]", [&](const RunSummary& s) { return optional(s.rise_time_s, "%.4f"); }, true},
+      {"settling time [s]",
+       [&](const RunSummary& s) { return optional(s.settling_time_s, "%.4f"); }, true},
+      {"rms error [mm]",
+       [&](const RunSummary& s) {
+         return s.rms_error_m ? number(1e3 * *s.rms_error_m, "%.3f") : std::string("-");
+       },
+       true},
+      {"task final error [mm]",
+       [&](const RunSummary& s) {
+         return s.task_final_error_m ? number(1e3 * *s.task_final_error_m, "%.3f")
+                                     : std::string("-");
+       },
+       true},
+      {"task Q initial / min",
+       [&](const RunSummary& s) {
+         return s.task_quality_initial ? number(*s.task_quality_initial, "%.4f") + "/" +
+                                             number(*s.task_quality_min, "%.4f")
+                                       : std::string("-");
+       },
+       true},
+      {"task w initial / min",
+       [&](const RunSummary& s) {
+         return s.task_manipulability_initial
+                    ? number(1e3 * *s.task_manipulability_initial, "%.3f") + "/" +
+                          number(1e3 * *s.task_manipulability_min, "%.3f") + "e-3"
+                    : std::string("-");
+       },
+       true},
       {"angle F/V at start [deg]",
        [&](const RunSummary& s) { return optional(s.avoidance_start_angle_deg, "%.1f"); }},
       {"wall time [s]", [&](const RunSummary& s) { return number(s.wall_time_s, "%.3f"); }},
@@ -331,6 +447,10 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
   }
   out << "\n";
   for (const Row& row : rows) {
+    // Rows that apply to no run (the tracking metrics of an avoidance scenario) are left out.
+    const bool applies = std::any_of(summaries.begin(), summaries.end(),
+                                     [&](const RunSummary& s) { return row.value(s) != "-"; });
+    if (!applies && row.tracking) continue;
     std::snprintf(cell, sizeof cell, "%-26s", row.label);
     out << cell;
     for (const RunSummary& s : summaries) {

@@ -33,6 +33,16 @@ struct RunSummary {
   std::optional<double> avoidance_start_angle_deg;
   std::optional<double> avoidance_start_time_s;  ///< s, when a link first came within ρ_0
   std::string first_contact_link;                ///< empty when nothing touched
+  // The secondary tracking task (scenarios with `secondary_task`; nullopt where they do not
+  // apply).
+  std::optional<double> rise_time_s;         ///< step: 10–90 % of the amplitude, s
+  std::optional<double> settling_time_s;     ///< step: from its start until inside the 2 % band, s
+  std::optional<double> rms_error_m;         ///< sine: RMS error along the axis after one period, m
+  std::optional<double> task_final_error_m;  ///< error along the axis at the end, m
+  std::optional<double> task_quality_initial;         ///< Q at the point at t = 0
+  std::optional<double> task_quality_min;             ///< smallest Q at the point over the run
+  std::optional<double> task_manipulability_initial;  ///< w at the point at t = 0
+  std::optional<double> task_manipulability_min;      ///< smallest w at the point
   /// Wall-clock time of the run loop (the ticks, their metrics and logging; not loading or
   /// writing files), s. The only values of a run that are not reproducible.
   double wall_time_s = 0.0;

@@ -366,6 +366,41 @@ Scenario load_scenario(const std::filesystem::path& path) {
     r.finish();
   }
 
+  // secondary tracking task
+  {
+    const YAML::Node node = top.take("secondary_task");
+    if (node.IsDefined()) {
+      MapReader r(file, node, "secondary_task");
+      core::TrackingTaskOptions& task = s.controller.tracking;
+      if (!r.has("link")) r.fail_at_key("link", "required: the link carrying the point");
+      const std::string link = r.text("link", "");
+      task.link = model.link_index(link);
+      if (task.link < 0) r.fail_at_key("link", "no link named '" + link + "' in " + s.robot.urdf);
+      if (model.links[task.link].joint < 0) {
+        r.fail_at_key("link", "link '" + link + "' does not move (it is on the base)");
+      }
+      task.point = r.vector3("point", task.point);
+      const std::string axis = r.choice("axis", "z", {"x", "y", "z"});
+      task.axis = axis == "x"   ? Eigen::Vector3d::UnitX()
+                  : axis == "y" ? Eigen::Vector3d::UnitY()
+                                : Eigen::Vector3d::UnitZ();
+      task.profile = r.choice("kind", "step", {"step", "sine"}) == "step"
+                         ? core::TargetProfile::kStep
+                         : core::TargetProfile::kSine;
+      task.amplitude = r.number(
+          "amplitude", task.amplitude, [](double x) { return x != 0 && std::abs(x) <= 0.5; },
+          "a non-zero offset with |amplitude| <= 0.5 (m)");
+      task.period = r.number("period", task.period, positive, "a period > 0 (s)");
+      const double duration = s.simulation.duration;
+      task.start_time = r.number(
+          "start_time", task.start_time, [&](double x) { return x >= 0 && x < duration; },
+          "a time in [0, simulation.duration = " + std::to_string(duration) + ") (s)");
+      task.kp = r.number("kp", task.kp, positive, "a stiffness > 0 (N/m)");
+      task.kv = r.number("kv", task.kv, non_negative, "a damping >= 0 (N s/m)");
+      r.finish();
+    }
+  }
+
   // obstacles
   {
     const YAML::Node node = top.take("obstacles");

@@ -11,6 +11,8 @@ add_library(nsq_core
   projected_force.cpp
   repulsive_field.cpp
   avoidance_controller.cpp
+  tracking_task.cpp
+  response_metrics.cpp
 )
 add_library(nsq::core ALIAS nsq_core)
 target_include_directories(nsq_core PUBLIC ${PROJECT_SOURCE_DIR})

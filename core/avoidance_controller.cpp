@@ -7,6 +7,7 @@
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/null_space_quality.hpp"
+#include "core/singularity.hpp"
 
 namespace nsq::core {
 namespace {
@@ -37,6 +38,53 @@ Matrix6 task_inertia(const Matrix6& inverse, double tolerance) {
   for (int i = 0; i < 6; ++i)
     inverted[i] = values[i] > floor ? 1.0 / values[i] : 0.0;
   return eigen.eigenvectors() * inverted.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+// The tracking task's force at its point (eq. 14 in projected mode), added to
+// data.tau_secondary so that it goes through the projector with the avoidance terms.
+void track_target(const Model& model, const ControllerOptions& options, ControllerData& data,
+                  const Eigen::Ref<const Eigen::VectorXd>& v) {
+  const TrackingTaskOptions& task = options.tracking;
+  TrackingState& out = data.tracking;
+  const Eigen::Vector3d& axis = task.axis;
+  out.position = link_pose(model, data.dynamics, task.link) * task.point;
+  point_jacobian(model, data.dynamics, task.link, task.point, data.j_s);
+  out.velocity.noalias() = data.j_s * v;
+  out.offset = (out.position - out.origin).dot(axis);
+  out.error = out.target_offset - out.offset;
+  const Eigen::Vector3d stiffness = task.kp * out.error * axis;
+  const Eigen::Vector3d damping = -task.kv * out.velocity;
+  out.raw_force = stiffness + damping;
+
+  const NullSpaceQuality quality = null_space_quality(data.projector, data.j_s);
+  out.quality = quality.quality;
+  out.manipulability = quality.manipulability;
+  out.direction =
+      quality.rank > 0 ? Eigen::Vector3d(quality.directions.col(0)) : Eigen::Vector3d::Zero();
+  const ProjectedForce projected = projected_force(quality, stiffness, options.projection);
+  out.angle = std::acos(std::clamp(projected.alignment, 0.0, 1.0));
+  const BasisAlignment alignment = basis_alignment(data.projector, data.j_s);
+  out.basis_dots.setConstant(NAN);
+  if (alignment.dot_products.rows() > 0) {
+    for (int j = 0; j < std::min<int>(3, static_cast<int>(alignment.dot_products.cols())); ++j)
+      out.basis_dots[j] = alignment.dot_products(0, j);
+  }
+  out.principal_cosine =
+      alignment.principal_cosines.size() > 0 ? alignment.principal_cosines[0] : 0.0;
+
+  switch (options.mode) {
+    case AvoidanceMode::kNone:
+      out.applied_force.setZero();
+      break;
+    case AvoidanceMode::kProjected:
+      out.applied_force = projected.force.head<3>() + damping;
+      break;
+    case AvoidanceMode::kUnprojected:
+    case AvoidanceMode::kFull:
+      out.applied_force = out.raw_force;
+      break;
+  }
+  data.tau_secondary.noalias() += data.j_s.transpose() * out.applied_force;
 }
 
 }  // namespace
@@ -81,6 +129,13 @@ void hold_current_pose(const Model& model, int ee, ControllerData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& q) {
   forward_kinematics(model, data.dynamics, q);
   data.target = link_pose(model, data.dynamics, ee);
+}
+
+void hold_tracking_origin(const Model& model, const TrackingTaskOptions& tracking,
+                          ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (!tracking.enabled()) return;
+  forward_kinematics(model, data.dynamics, q);
+  data.tracking.origin = link_pose(model, data.dynamics, tracking.link) * tracking.point;
 }
 
 void compute_control(const Model& model, int ee, const ControllerOptions& options,
@@ -156,6 +211,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     data.tau_secondary.noalias() += data.j_s.transpose() * out.applied_force;
     data.active.push_back(out);
   }
+  if (options.tracking.enabled()) track_target(model, options, data, v);
   if (options.mode == AvoidanceMode::kFull) {
     // Classic Khatib: the avoidance torque bypasses the projector.
     data.tau_avoidance = data.tau_secondary;

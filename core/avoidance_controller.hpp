@@ -25,6 +25,7 @@
 #include "core/nullspace_projector.hpp"
 #include "core/projected_force.hpp"
 #include "core/repulsive_field.hpp"
+#include "core/tracking_task.hpp"
 
 namespace nsq::core {
 
@@ -53,6 +54,9 @@ struct ControllerOptions {
   RepulsiveFieldOptions field;
   ProjectedForceOptions projection;
   ProjectorOptions projector_options;
+  /// Optional secondary tracking task (Fig. 3, 4): its force goes through the null space as
+  /// is (unprojected, full) or re-directed by eq. 14 (projected); none applies no force.
+  TrackingTaskOptions tracking;
   /// Eigenvalues of Λ_P⁻¹ below this (relative to the largest) are treated as singular
   /// directions of the primary task and get no task force (dimensionless).
   double task_inertia_tolerance = 1e-8;
@@ -98,6 +102,9 @@ struct ControllerData {
   bool saturated = false;             ///< a torque was clamped in the last tick
   std::vector<LinkAvoidance> active;  ///< pairs within ρ_0 (capacity reserved)
   NullSpaceProjector projector;       ///< the last tick's projector
+  /// The tracking task: the caller sets tracking.origin (hold_tracking_origin) and, before each
+  /// tick, tracking.target_offset; the tick fills the rest.
+  TrackingState tracking;
   // Scratch.
   Eigen::MatrixXd j_p, j_s;
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
@@ -108,6 +115,10 @@ struct ControllerData {
 /// Sets the pose the primary task holds to the end effector's pose at q.
 void hold_current_pose(const Model& model, int ee, ControllerData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// Sets the tracking task's origin x_0 to its point's world position at q (no-op without one).
+void hold_tracking_origin(const Model& model, const TrackingTaskOptions& tracking,
+                          ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// One control tick at state (q, q̇) with the link–obstacle pairs the scene query found: fills
 /// data.tau and the per-tick results. Pairs beyond ρ_0 are ignored. Allocation-free once

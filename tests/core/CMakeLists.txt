@@ -9,3 +9,4 @@ nsq_add_unit_test(core_projected_force_test SOURCES projected_force_test.cpp LIB
 # Counts every malloc of the executable (glibc wrapper): keep it alone in its own binary.
 nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp LIBS nsq::core)
 nsq_add_unit_test(core_avoidance_controller_test SOURCES avoidance_controller_test.cpp LIBS nsq::core)
+nsq_add_unit_test(core_response_metrics_test SOURCES response_metrics_test.cpp LIBS nsq::core)
