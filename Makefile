@@ -12,7 +12,8 @@ DEBIAN_PACKAGES := \
   libeigen3-dev liburdfdom-dev libconsole-bridge-dev \
   libbullet-dev libfcl-dev libccd-dev libassimp-dev \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  gnuplot-nox
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

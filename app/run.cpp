@@ -417,19 +417,20 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
                                      : std::string("-");
        },
        true},
-      {"task Q initial / min",
+      {"task Q initial",
+       [&](const RunSummary& s) { return optional(s.task_quality_initial, "%.5f"); }, true},
+      {"task Q min", [&](const RunSummary& s) { return optional(s.task_quality_min, "%.5f"); },
+       true},
+      {"task w initial [1e-3]",
        [&](const RunSummary& s) {
-         return s.task_quality_initial ? number(*s.task_quality_initial, "%.4f") + "/" +
-                                             number(*s.task_quality_min, "%.4f")
-                                       : std::string("-");
+         return s.task_manipulability_initial ? number(1e3 * *s.task_manipulability_initial, "%.4f")
+                                              : std::string("-");
        },
        true},
-      {"task w initial / min",
+      {"task w min [1e-3]",
        [&](const RunSummary& s) {
-         return s.task_manipulability_initial
-                    ? number(1e3 * *s.task_manipulability_initial, "%.3f") + "/" +
-                          number(1e3 * *s.task_manipulability_min, "%.3f") + "e-3"
-                    : std::string("-");
+         return s.task_manipulability_min ? number(1e3 * *s.task_manipulability_min, "%.4f")
+                                          : std::string("-");
        },
        true},
       {"angle F/V at start [deg]",
