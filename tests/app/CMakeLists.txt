@@ -36,3 +36,11 @@ foreach(scenario ${NSQ_APPROACH_SCENARIOS})
   add_test(NAME scenario.approaches.${stem} COMMAND nsq check ${scenario} --jobs 1)
   set_tests_properties(scenario.approaches.${stem} PROPERTIES LABELS scenario)
 endforeach()
+
+# The paper's tracking scenarios (Fig. 3, Fig. 4) and nsq plot: label `scenario`.
+add_executable(app_paper_test paper_test.cpp)
+target_link_libraries(app_paper_test PRIVATE nsq::app nsq_test_support GTest::gtest_main
+  nlohmann_json::nlohmann_json)
+target_compile_options(app_paper_test PRIVATE ${NSQ_WARNINGS})
+add_dependencies(app_paper_test nsq)
+gtest_discover_tests(app_paper_test PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)

@@ -170,6 +170,37 @@ TEST_F(TickAllocation, Fig5TicksAllocateOnlyWhenBulletMakesANewPair) {
   EXPECT_GT(count.active_ticks, count.ticks / 2);
 }
 
+TEST_F(TickAllocation, TrackingTaskTicksAllocateNothing) {
+  // The Fig. 4 sine: the tracking task's Jacobian, quality, projected force and basis alignment
+  // every tick, in both modes; no obstacles, so Bullet makes no pair.
+  const Scenario scenario = load_scenario(test::source_path("scenarios/paper/fig4_sine_y.yaml"));
+  for (const AvoidanceMode mode : {AvoidanceMode::kProjected, AvoidanceMode::kUnprojected}) {
+    const TickCount count = count_tick_allocations(scenario, mode);
+    EXPECT_EQ(count.allocating_ticks, 0)
+        << count.allocations << " allocations, the first in tick " << count.first_allocating_tick;
+  }
+}
+
+TEST_F(TickAllocation, TrackingRunLoopDoesNotAllocatePerTick) {
+  // run_scenario records the tracking signals at every tick for the response metrics: into
+  // vectors reserved once, so a longer run allocates no more.
+  Scenario scenario = load_scenario(test::source_path("scenarios/paper/fig4_step_z.yaml"));
+  const fs::path dir =
+      fs::temp_directory_path() / ("nsq_tick_allocation_tracking_" + std::to_string(::getpid()));
+  RunOptions options;
+  options.out_dir = dir;
+  const auto run_for = [&](double duration) {
+    scenario.simulation.duration = duration;
+    return allocations_during([&] { run_scenario(scenario, AvoidanceMode::kProjected, options); });
+  };
+  run_for(0.1);
+  const long short_run = run_for(2.0);
+  const long long_run = run_for(4.0);
+  fs::remove_all(dir);
+  EXPECT_GT(short_run, 0);
+  EXPECT_LE(std::abs(long_run - short_run), 2) << short_run << " vs " << long_run;
+}
+
 TEST_F(TickAllocation, RunLoopWithLoggingDoesNotAllocatePerTick) {
   // run_scenario as `nsq run` calls it, writing the time series: its allocations (building the
   // loop, the CSV header, writing the files) must not grow with the number of ticks and logged

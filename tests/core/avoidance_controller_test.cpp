@@ -173,5 +173,89 @@ TEST_F(Controller, NullDampingOpposesSelfMotion) {
   EXPECT_LT(passive.dot(self_motion), 0.0);  // power drawn from the self-motion
 }
 
+// The tracking task of Fig. 4: a point 5 cm off link 4's origin, a 2 cm step along z, at the
+// pose of scenarios/paper/fig4_*.yaml, where the point's controllable direction is 57° from z
+// (at the fixture's pose it is horizontal, and eq. 14 would give no force along z).
+class Tracking : public Controller {
+ protected:
+  void SetUp() override {
+    Controller::SetUp();
+    q << 1.364, -1.249, -0.646, -2.282, -0.661, 1.194, 1.636;
+    hold_current_pose(model, ee, data, q);
+    options.tracking.link = link4;
+    options.tracking.point = Eigen::Vector3d(0, 0.05, 0);
+    options.tracking.axis = Eigen::Vector3d::UnitZ();
+    options.tracking.amplitude = 0.02;
+    options.tracking.start_time = 0.5;
+    options.tracking.kp = 2000;
+    options.tracking.kv = 110;
+    hold_tracking_origin(model, options.tracking, data, q);
+    data.tracking.target_offset = options.tracking.target_offset(1.0);
+  }
+};
+
+TEST_F(Tracking, TargetProfilesStartAtTheirStartTime) {
+  EXPECT_EQ(options.tracking.target_offset(0.49), 0.0);
+  EXPECT_EQ(options.tracking.target_offset(0.5), 0.02);
+  options.tracking.profile = TargetProfile::kSine;
+  options.tracking.period = 2.0;
+  EXPECT_EQ(options.tracking.target_offset(0.2), 0.0);
+  EXPECT_NEAR(options.tracking.target_offset(1.0), 0.02, 1e-15);  // a quarter period in
+  EXPECT_NEAR(options.tracking.target_offset(2.0), -0.02, 1e-15);  // three quarters
+  EXPECT_NEAR(options.tracking.target_offset(2.5), 0.0, 1e-15);
+}
+
+TEST_F(Tracking, UnprojectedPullsAlongTheAxisThroughTheNullSpace) {
+  options.mode = AvoidanceMode::kUnprojected;
+  compute_control(model, ee, options, data, q, zero, {});
+  const TrackingState& t = data.tracking;
+  EXPECT_NEAR(t.offset, 0.0, 1e-12);  // the origin is the point at q
+  EXPECT_NEAR(t.error, 0.02, 1e-12);
+  EXPECT_TRUE(CompareMatrices(t.applied_force, Eigen::Vector3d(0, 0, 40.0), 1e-9));
+  // τ_avoid = N̄ᵀ J_Sᵀ F, and the end effector does not feel it.
+  Data d(model);
+  forward_kinematics(model, d, q);
+  Eigen::MatrixXd j_s(3, 7);
+  point_jacobian(model, d, link4, options.tracking.point, j_s);
+  const Eigen::VectorXd expected = data.projector.transpose * (j_s.transpose() * t.applied_force);
+  EXPECT_TRUE(CompareMatrices(data.tau_avoidance, expected, 1e-9));
+  EXPECT_TRUE(CompareMatrices(ee_acceleration(data.tau), Eigen::VectorXd::Zero(6), 1e-9));
+}
+
+TEST_F(Tracking, ProjectedKeepsTheMagnitudeAlongTheControllableDirection) {
+  options.mode = AvoidanceMode::kProjected;
+  compute_control(model, ee, options, data, q, zero, {});
+  const TrackingState& t = data.tracking;
+  // At rest no damping: |F| = K_p |e| = 40 N, along ±V on the side that agrees with +z.
+  EXPECT_NEAR(t.applied_force.norm(), 40.0, 1e-9);
+  EXPECT_NEAR(std::abs(t.applied_force.normalized().dot(t.direction)), 1.0, 1e-12);
+  EXPECT_GT(t.applied_force.z(), 0.0);
+  EXPECT_NEAR(std::cos(t.angle), std::abs(t.direction.z()), 1e-12);
+  EXPECT_GT(t.quality, 0.0);
+  EXPECT_GT(t.manipulability, 0.0);
+  EXPECT_TRUE(CompareMatrices(ee_acceleration(data.tau), Eigen::VectorXd::Zero(6), 1e-9));
+}
+
+TEST_F(Tracking, DampingOpposesThePointsVelocityInBothModes) {
+  // Moving along the null space only (no primary-task velocity), on target: F = −K_v ẋ.
+  data.tracking.target_offset = 0.0;
+  const Eigen::VectorXd v = data.projector.joint_basis.col(0) * 0.1;
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    options.mode = mode;
+    compute_control(model, ee, options, data, q, v, {});
+    EXPECT_GT(data.tracking.velocity.norm(), 1e-4);
+    EXPECT_TRUE(CompareMatrices(data.tracking.applied_force, -110.0 * data.tracking.velocity, 1e-9))
+        << mode_name(mode);
+  }
+}
+
+TEST_F(Tracking, NoneAppliesNoTrackingForce) {
+  options.mode = AvoidanceMode::kNone;
+  compute_control(model, ee, options, data, q, zero, {});
+  EXPECT_EQ(data.tracking.applied_force.norm(), 0.0);
+  EXPECT_GT(data.tracking.raw_force.norm(), 0.0);
+  EXPECT_EQ(data.tau_avoidance.norm(), 0.0);
+}
+
 }  // namespace
 }  // namespace nsq::core

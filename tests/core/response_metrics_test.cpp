@@ -36,9 +36,9 @@ TEST(RiseTime, RampCrossesTenAndNinetyPercentAtTheirTimes) {
 
 TEST(RiseTime, FirstOrderLagIsTauLnNine) {
   const double tau = 0.3, start = 0.5;
-  const Signal s = sample(
-      [&](double t) { return t < start ? 0.0 : 0.04 * (1 - std::exp(-(t - start) / tau)); }, 4.0,
-      1e-3);
+  const Signal s =
+      sample([&](double t) { return t < start ? 0.0 : 0.04 * (1 - std::exp(-(t - start) / tau)); },
+             4.0, 1e-3);
   const std::optional<double> rise = rise_time(s.t, s.y, start, 0.04);
   ASSERT_TRUE(rise);
   EXPECT_NEAR(*rise, tau * std::log(9.0), 1e-5);
@@ -69,9 +69,9 @@ TEST(RiseTime, NullWhenNinetyPercentIsNeverReached) {
 
 TEST(SettlingTime, FirstOrderLagIsTauLnFifty) {
   const double tau = 0.25, start = 0.5;
-  const Signal s = sample(
-      [&](double t) { return t < start ? 0.0 : 0.04 * (1 - std::exp(-(t - start) / tau)); }, 4.0,
-      1e-3);
+  const Signal s =
+      sample([&](double t) { return t < start ? 0.0 : 0.04 * (1 - std::exp(-(t - start) / tau)); },
+             4.0, 1e-3);
   const std::optional<double> settling = settling_time(s.t, s.y, start, 0.04);
   ASSERT_TRUE(settling);
   EXPECT_NEAR(*settling, tau * std::log(50.0), 1e-5);
