@@ -239,6 +239,7 @@ TEST_F(Tracking, ProjectedKeepsTheMagnitudeAlongTheControllableDirection) {
 TEST_F(Tracking, DampingOpposesThePointsVelocityInBothModes) {
   // Moving along the null space only (no primary-task velocity), on target: F = −K_v ẋ.
   data.tracking.target_offset = 0.0;
+  compute_control(model, ee, options, data, q, zero, {});  // for the projector's basis at q
   const Eigen::VectorXd v = data.projector.joint_basis.col(0) * 0.1;
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
     options.mode = mode;
