@@ -8,7 +8,7 @@
 # point, which only joints 1-4 move, flattens: w falls from 3.1e-3 to 0.4e-3 m^3 (-87 %) and Q
 # from 0.39 to 0.09 m (-77 %). The step's 18 cm is the point's travel along y on that path.
 # Gains: K_p = 300 N/m, K_v = 40 N s/m, softer than Fig. 4's: an 18 cm error would ask 360 N of
-# Fig. 4's K_p; this keeps the force below 55 N and the end-effector drift near 1 mm.
+# Fig. 4's K_p; this keeps the force below 55 N and the end-effector drift below 1.5 mm.
 # Logged: task_quality (Q), task_manipulability (w), and the basis-alignment dot products
 # basis_dot1..3 = |z_1 . v_j| between the projector's null-space basis vector and J_S's right
 # singular vectors (Fig. 3b).

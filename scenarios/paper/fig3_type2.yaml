@@ -7,7 +7,7 @@
 # 1.18 rad of joint 1 away from it. Following the step the elbow swings back towards that
 # symmetric configuration, where the upper arm is nearly vertical (q2 = -0.15) and joints 1 and
 # 3 are nearly in line: there the null-space motion is mostly joints 1 and 3 turning against
-# each other, which barely moves link 4, so Q falls from 0.25 to 0.03 m (-88 %), while J_S
+# each other, which barely moves link 4, so Q falls from 0.25 to 0.035 m (-86 %), while J_S
 # keeps its rank and w stays near 1.2e-3 m^3 (-7 % at most). The 8.5 cm are the point's travel
 # along y to that configuration.
 # Gains: K_p = 300 N/m, K_v = 40 N s/m, as in fig3_type1.yaml.
