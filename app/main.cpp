@@ -197,7 +197,15 @@ int main(int argc, char** argv) {
       std::cout << validate_file << ": valid scenario '" << scenario.name
                 << "': " << scenario.model.name << " with " << scenario.model.nq() << " joints, "
                 << scenario.obstacles.size() << " obstacles, " << scenario.simulation.duration
-                << " s at dt " << scenario.simulation.dt << " s, modes " << modes << "\n";
+                << " s at dt " << scenario.simulation.dt << " s, modes " << modes;
+      const nsq::core::TrackingTaskOptions& task = scenario.controller.tracking;
+      if (task.enabled()) {
+        const char* axis = task.axis.x() != 0 ? "x" : task.axis.y() != 0 ? "y" : "z";
+        std::cout << ", secondary task: " << scenario.model.links[task.link].name << " point, "
+                  << nsq::core::profile_name(task.profile) << " of " << task.amplitude
+                  << " m along " << axis;
+      }
+      std::cout << "\n";
     }
   } catch (const nsq::app::ScenarioError& error) {
     std::cerr << "nsq: " << error.what() << "\n";

@@ -263,9 +263,9 @@ std::vector<fs::path> plot_directory(const fs::path& dir, const PlotOptions& opt
         "direction", "Controllable direction V_{1X} (components, world frame)",
         {Panel{"component [-]",
                {{"1:($task_dir_x)", "x"}, {"1:($task_dir_y)", "y"}, {"1:($task_dir_z)", "z"}}}});
-    script.figure("force", "Applied tracking force |F| and its component along the axis",
+    script.figure("force", "Applied tracking force |F|, and the angle between the task axis and V",
                   {Panel{"|F| [N]", {{"1:(sqrt($task_fx**2+$task_fy**2+$task_fz**2))", ""}}},
-                   Panel{"angle of K_p(x_d-x) to V [deg]", {{"1:($task_angle_deg)", ""}}}});
+                   Panel{"angle axis to V [deg]", {{"1:($task_angle_deg)", ""}}}});
     script.figure(
         "basis", "Projector basis z_1 against J_S's right singular vectors (Fig. 3b, 3d)",
         {Panel{

@@ -52,7 +52,8 @@ struct TrackingState {
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();      ///< V_1X
   double quality = 0.0;                                     ///< Q at the point (eq. 12)
   double manipulability = 0.0;                              ///< w of the point's J_S
-  double angle = 0.0;  ///< rad, between K_p (x_d − x) and the controllable span
+  /// rad, between the axis (the direction of K_p (x_d − x)) and the controllable span
+  double angle = 0.0;
   /// |z_1ᵀ v_j|, j = 1…3: the first projector basis vector against J_S's right singular
   /// vectors (Fig. 3b, 3d); NaN where J_S has fewer than j of them.
   Eigen::Vector3d basis_dots = Eigen::Vector3d::Constant(NAN);

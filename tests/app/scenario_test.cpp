@@ -2,6 +2,7 @@
 // tests/data/scenarios/bad/ failing with the message its first line expects.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -87,6 +88,43 @@ TEST(ObstacleMotion, FollowsItsScript) {
   sine.period = 2.0;
   EXPECT_TRUE(CompareMatrices(sine.position(0.5, p0), p0 + Eigen::Vector3d(0, 0, 0.1), 1e-15));
   EXPECT_TRUE(CompareMatrices(sine.position(1.0, p0), p0, 1e-15));
+}
+
+TEST(Scenario, ReadsTheSecondaryTask) {
+  const Scenario s = load_scenario(source_path("scenarios/paper/fig4_sine_y.yaml"));
+  const core::TrackingTaskOptions& t = s.controller.tracking;
+  ASSERT_TRUE(t.enabled());
+  EXPECT_EQ(s.model.links[t.link].name, "panda_link4");
+  EXPECT_TRUE(CompareMatrices(t.point, Eigen::Vector3d(0, 0.05, 0), 0));
+  EXPECT_TRUE(CompareMatrices(t.axis, Eigen::Vector3d::UnitY(), 0));
+  EXPECT_EQ(t.profile, core::TargetProfile::kSine);
+  EXPECT_DOUBLE_EQ(t.amplitude, 0.01);
+  EXPECT_DOUBLE_EQ(t.period, 2.0);
+  EXPECT_DOUBLE_EQ(t.start_time, 0.5);
+  EXPECT_DOUBLE_EQ(t.kp, 2000);
+  EXPECT_DOUBLE_EQ(t.kv, 110);
+  // Without the block there is no tracking task.
+  EXPECT_FALSE(load_scenario(source_path("tests/data/scenarios/minimal.yaml"))
+                   .controller.tracking.enabled());
+}
+
+TEST(Scenario, SecondaryTaskDefaultsAreDocumentedOnes) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("nsq_scenario_task_defaults_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << "secondary_task: {link: panda_link4}\n";
+  const Scenario s = load_scenario(file);
+  std::filesystem::remove(file);
+  const core::TrackingTaskOptions& t = s.controller.tracking;
+  ASSERT_TRUE(t.enabled());
+  EXPECT_TRUE(CompareMatrices(t.point, Eigen::Vector3d::Zero(), 0));
+  EXPECT_TRUE(CompareMatrices(t.axis, Eigen::Vector3d::UnitZ(), 0));
+  EXPECT_EQ(t.profile, core::TargetProfile::kStep);
+  EXPECT_DOUBLE_EQ(t.amplitude, 0.05);
+  EXPECT_DOUBLE_EQ(t.period, 2.0);
+  EXPECT_DOUBLE_EQ(t.start_time, 0.5);
+  EXPECT_DOUBLE_EQ(t.kp, 100);
+  EXPECT_DOUBLE_EQ(t.kv, 10);
 }
 
 // Each malformed file's first line reads `# expect: TEXT`; loading it must throw an error that
