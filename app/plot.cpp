@@ -25,14 +25,15 @@ struct Series {
   std::string label;  // the mode, or the folder's name
   fs::path csv;
   std::map<std::string, int> columns;  // name -> 1-based gnuplot column
-  bool has_clearance = false;          // some row has a finite clearance below ρ_0's reach
+  std::vector<bool> finite;            // per column (0-based): some row holds a finite number
+  bool has_clearance = false;          // some row has a finite clearance
   bool has_avoidance = false;          // some row has an active avoidance pair
 };
 
 Series read_series(const std::string& label, const fs::path& csv) {
   std::ifstream in(csv);
   if (!in) throw PlotError(csv.string() + ": cannot be read");
-  Series series{label, fs::absolute(csv), {}, false, false};
+  Series series{label, fs::absolute(csv), {}, {}, false, false};
   std::string line;
   if (!std::getline(in, line) || line.rfind("t,", 0) != 0) {
     throw PlotError(csv.string() + ": not an nsq time series (expected a header starting 't,')");
@@ -41,6 +42,7 @@ Series read_series(const std::string& label, const fs::path& csv) {
   std::string name;
   for (int index = 1; std::getline(header, name, ','); ++index)
     series.columns[name] = index;
+  series.finite.assign(series.columns.size(), false);
   const int clearance = series.columns.count("clearance") ? series.columns["clearance"] - 1 : -1;
   const int active = series.columns.count("active_pairs") ? series.columns["active_pairs"] - 1 : -1;
   long rows = 0;
@@ -49,8 +51,10 @@ Series read_series(const std::string& label, const fs::path& csv) {
     std::stringstream fields(line);
     std::string field;
     for (int index = 0; std::getline(fields, field, ','); ++index) {
-      if (index == clearance && std::isfinite(std::strtod(field.c_str(), nullptr)))
-        series.has_clearance = true;
+      const double value = std::strtod(field.c_str(), nullptr);
+      if (index < static_cast<int>(series.finite.size()) && std::isfinite(value))
+        series.finite[index] = true;
+      if (index == clearance && std::isfinite(value)) series.has_clearance = true;
       if (index == active && std::strtod(field.c_str(), nullptr) > 0) series.has_avoidance = true;
     }
   }
@@ -107,7 +111,7 @@ struct Curve {
 };
 
 // Replaces each $name in `expression` by $N for the series' column N; empty if a column is
-// missing.
+// missing or holds no finite number (gnuplot refuses a plot without a valid point).
 std::string resolve(const std::string& expression, const Series& series) {
   std::string out;
   for (size_t i = 0; i < expression.size();) {
@@ -121,7 +125,7 @@ std::string resolve(const std::string& expression, const Series& series) {
       ++end;
     const std::string name = expression.substr(i + 1, end - i - 1);
     const auto found = series.columns.find(name);
-    if (found == series.columns.end()) return "";
+    if (found == series.columns.end() || !series.finite[found->second - 1]) return "";
     out += "$" + std::to_string(found->second);
     i = end;
   }
@@ -151,52 +155,29 @@ class Script {
     bool reference_once = false;  // the first curve is drawn once (from the first run), dashed
   };
 
+  // Draws the figure unless no panel has a curve to draw (then no file is made).
   void figure(const std::string& name, const std::string& title, const std::vector<Panel>& panels) {
+    std::vector<std::pair<std::string, std::vector<std::string>>> drawn;  // y label, curves
+    for (const Panel& panel : panels) {
+      std::vector<std::string> plots = curves(panel);
+      if (!plots.empty()) drawn.emplace_back(panel.ylabel, std::move(plots));
+    }
+    if (drawn.empty()) return;
     const fs::path file = out_ / (name + "." + format_);
     text_ << "\nset output " << quoted(file.string()) << "\n";
-    if (panels.size() > 1) {
-      text_ << "set multiplot layout " << panels.size() << ",1 title " << quoted(title) << "\n";
+    if (drawn.size() > 1) {
+      text_ << "set multiplot layout " << drawn.size() << ",1 title " << quoted(title) << "\n";
     } else {
       text_ << "set title " << quoted(title) << "\n";
     }
-    for (const Panel& panel : panels) {
-      text_ << "set ylabel " << quoted(panel.ylabel) << "\n";
-      std::vector<std::string> plots;
-      for (size_t s = 0; s < series_.size(); ++s) {
-        for (size_t c = 0; c < panel.curves.size(); ++c) {
-          const bool reference = panel.reference_once && c == 0;
-          if (reference && s > 0) continue;
-          const std::string expression = resolve(panel.curves[c].expression, series_[s]);
-          if (expression.empty()) continue;
-          std::string title = panel.curves[c].title;
-          if (!reference) {
-            title = series_.size() > 1 || title.empty()
-                        ? series_[s].label + (title.empty() ? "" : " " + title)
-                        : title;
-          }
-          // Colour by run; within a run, by curve (a line style per curve and dash per run).
-          std::ostringstream plot;
-          plot << quoted(series_[s].csv.string()) << " skip 1 using " << expression
-               << " with lines";
-          if (reference) {
-            plot << " lw 2 dt 2 lc rgb 'black'";
-          } else {
-            const size_t curve = panel.reference_once ? c - 1 : c;
-            const size_t colour =
-                panel.curves.size() - (panel.reference_once ? 1 : 0) > 1 ? curve : s;
-            plot << " lw 2 lc " << colour + 1 << " dt " << (panel.curves.size() > 1 ? s + 1 : 1);
-          }
-          plot << " title " << quoted(title);
-          plots.push_back(plot.str());
-        }
-      }
-      if (plots.empty()) continue;
+    for (const auto& [ylabel, plots] : drawn) {
+      text_ << "set ylabel " << quoted(ylabel) << "\n";
       text_ << "plot ";
       for (size_t i = 0; i < plots.size(); ++i)
         text_ << (i ? ", \\\n     " : "") << plots[i];
       text_ << "\n";
     }
-    if (panels.size() > 1) text_ << "unset multiplot\n";
+    if (drawn.size() > 1) text_ << "unset multiplot\n";
     text_ << "unset title\nunset output\n";
     files_.push_back(file);
   }
@@ -205,6 +186,39 @@ class Script {
   const std::vector<fs::path>& files() const { return files_; }
 
  private:
+  // The panel's plot clauses, one per run and curve that has data.
+  std::vector<std::string> curves(const Panel& panel) const {
+    std::vector<std::string> plots;
+    for (size_t s = 0; s < series_.size(); ++s) {
+      for (size_t c = 0; c < panel.curves.size(); ++c) {
+        const bool reference = panel.reference_once && c == 0;
+        if (reference && s > 0) continue;
+        const std::string expression = resolve(panel.curves[c].expression, series_[s]);
+        if (expression.empty()) continue;
+        std::string title = panel.curves[c].title;
+        if (!reference) {
+          title = series_.size() > 1 || title.empty()
+                      ? series_[s].label + (title.empty() ? "" : " " + title)
+                      : title;
+        }
+        // Colour by run; within a run, by curve (a line style per curve and dash per run).
+        std::ostringstream plot;
+        plot << quoted(series_[s].csv.string()) << " skip 1 using " << expression << " with lines";
+        if (reference) {
+          plot << " lw 2 dt 2 lc rgb 'black'";
+        } else {
+          const size_t curve = panel.reference_once ? c - 1 : c;
+          const size_t colour =
+              panel.curves.size() - (panel.reference_once ? 1 : 0) > 1 ? curve : s;
+          plot << " lw 2 lc " << colour + 1 << " dt " << (panel.curves.size() > 1 ? s + 1 : 1);
+        }
+        plot << " title " << quoted(title);
+        plots.push_back(plot.str());
+      }
+    }
+    return plots;
+  }
+
   const std::vector<Series>& series_;
   std::string format_;
   fs::path out_;
@@ -290,6 +304,8 @@ std::vector<fs::path> plot_directory(const fs::path& dir, const PlotOptions& opt
         "direction", "Controllable direction V_{1X} at the avoidance point",
         {Panel{"component [-]", {{"1:($dir_x)", "x"}, {"1:($dir_y)", "y"}, {"1:($dir_z)", "z"}}}});
   }
+  if (script.files().empty())
+    throw PlotError(dir.string() + ": the time series hold nothing to plot");
   const fs::path script_file = out / "plot.gp";
   write_file_atomically(script_file, script.text());
   std::string gnuplot = options.gnuplot;

@@ -63,8 +63,8 @@ void track_target(const Model& model, const ControllerOptions& options, Controll
       quality.rank > 0 ? Eigen::Vector3d(quality.directions.col(0)) : Eigen::Vector3d::Zero();
   const ProjectedForce projected = projected_force(quality, stiffness, options.projection);
   // The angle to the axis itself: that of K_p (x_d − x) whenever the error is not zero.
-  const double alignment = projected_force(quality, axis, options.projection).alignment;
-  out.angle = std::acos(std::clamp(alignment, 0.0, 1.0));
+  const double axis_alignment = projected_force(quality, axis, options.projection).alignment;
+  out.angle = std::acos(std::clamp(axis_alignment, 0.0, 1.0));
   const BasisAlignment alignment = basis_alignment(data.projector, data.j_s);
   out.basis_dots.setConstant(NAN);
   if (alignment.dot_products.rows() > 0) {
