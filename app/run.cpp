@@ -85,6 +85,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   doc["task_quality_min"] = optional(s.task_quality_min);
   doc["task_manipulability_initial"] = optional(s.task_manipulability_initial);
   doc["task_manipulability_min"] = optional(s.task_manipulability_min);
+  doc["task_start_angle_deg"] = optional(s.task_start_angle_deg);
   doc["scenario_file"] = scenario.file;
   doc["scenario_hash"] = scenario.content_hash;
   doc["nsq_version"] = NSQ_VERSION;
@@ -252,6 +253,7 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
       if (k == 0) {
         summary.task_quality_initial = track.quality;
         summary.task_manipulability_initial = track.manipulability;
+        summary.task_start_angle_deg = track.angle * 180.0 / M_PI;
       }
       summary.task_quality_min =
           std::min(summary.task_quality_min.value_or(INFINITY), track.quality);
@@ -433,6 +435,8 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
                                           : std::string("-");
        },
        true},
+      {"task angle axis/V [deg]",
+       [&](const RunSummary& s) { return optional(s.task_start_angle_deg, "%.1f"); }, true},
       {"angle F/V at start [deg]",
        [&](const RunSummary& s) { return optional(s.avoidance_start_angle_deg, "%.1f"); }},
       {"wall time [s]", [&](const RunSummary& s) { return number(s.wall_time_s, "%.3f"); }},

@@ -43,6 +43,9 @@ struct RunSummary {
   std::optional<double> task_quality_min;             ///< smallest Q at the point over the run
   std::optional<double> task_manipulability_initial;  ///< w at the point at t = 0
   std::optional<double> task_manipulability_min;      ///< smallest w at the point
+  /// Angle between the task axis and the controllable direction(s) at t = 0, deg: near 0 the
+  /// two modes coincide.
+  std::optional<double> task_start_angle_deg;
   /// Wall-clock time of the run loop (the ticks, their metrics and logging; not loading or
   /// writing files), s. The only values of a run that are not reproducible.
   double wall_time_s = 0.0;
