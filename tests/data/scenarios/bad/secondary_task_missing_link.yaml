@@ -1,4 +1,4 @@
-# expect: :3: secondary_task.link: required: the link carrying the point
+# expect: :4: secondary_task.link: required: the link carrying the point
 robot: {}
 secondary_task:
   axis: y
