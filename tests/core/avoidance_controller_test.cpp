@@ -200,7 +200,7 @@ TEST_F(Tracking, TargetProfilesStartAtTheirStartTime) {
   options.tracking.profile = TargetProfile::kSine;
   options.tracking.period = 2.0;
   EXPECT_EQ(options.tracking.target_offset(0.2), 0.0);
-  EXPECT_NEAR(options.tracking.target_offset(1.0), 0.02, 1e-15);  // a quarter period in
+  EXPECT_NEAR(options.tracking.target_offset(1.0), 0.02, 1e-15);   // a quarter period in
   EXPECT_NEAR(options.tracking.target_offset(2.0), -0.02, 1e-15);  // three quarters
   EXPECT_NEAR(options.tracking.target_offset(2.5), 0.0, 1e-15);
 }
