@@ -1,4 +1,4 @@
-# The paper's Fig. 3a-b (a type-1 singularity, Kim, Yun & Shin 2021): the Panda holds its flange
+# The paper's Fig. 3, type 1 (Kim, Yun & Shin 2021): the Panda holds its flange
 # in 6-D while a step of 18 cm along y pulls a point on link 4 through the null space into a
 # configuration where the point's own Jacobian J_S loses rank, so that its manipulability w and
 # its null-space quality Q drop together.

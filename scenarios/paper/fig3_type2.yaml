@@ -1,4 +1,4 @@
-# The paper's Fig. 3c-d (a type-2 singularity, Kim, Yun & Shin 2021): the Panda holds its flange
+# The paper's Fig. 3, type 2 (Kim, Yun & Shin 2021): the Panda holds its flange
 # in 6-D while a step of 8.5 cm along y pulls a point on link 4 through the null space into a
 # configuration where the joint motion the primary task allows no longer moves the point: Q
 # drops while the point's own manipulability w stays.
