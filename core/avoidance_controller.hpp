@@ -6,6 +6,10 @@
 //
 //   τ = J_Pᵀ Λ_P a_P + h + g + N_Pᵀ (−D q̇ + Σ_i J_S,iᵀ F_S,i) [+ Σ_i J_S,iᵀ F_obs,i in `full`]
 //
+// An optional tracking task (tracking_task.hpp, the paper's Fig. 3 and 4) adds J_Tᵀ F_T inside
+// the bracket: its force at a point fixed to a link, as is or re-directed by eq. 14 by the same
+// mode (and, like the field, past the projector in `full`).
+//
 // The primary task is operational-space control (Khatib 1987): a_P = K_p e − K_d ẋ, with
 // Λ_P = (J_P A⁻¹ J_Pᵀ)⁻¹, Coriolis and gravity compensated in joint space. It is chosen over a
 // Cartesian impedance because with the dynamically consistent projector (the default) it
