@@ -10,3 +10,4 @@ nsq_add_unit_test(core_projected_force_test SOURCES projected_force_test.cpp LIB
 nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp
   LIBS nsq::core nsq_allocation_counter)
 nsq_add_unit_test(core_avoidance_controller_test SOURCES avoidance_controller_test.cpp LIBS nsq::core)
+nsq_add_unit_test(core_response_metrics_test SOURCES response_metrics_test.cpp LIBS nsq::core)
