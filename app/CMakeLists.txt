@@ -6,6 +6,7 @@ add_library(nsq_app
   scenario.cpp
   run.cpp
   closed_loop.cpp
+  interrupt.cpp
   yaml_reader.cpp
   expect.cpp
   summary_table.cpp

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "app/inspect.hpp"  // UsageError
+#include "app/interrupt.hpp"
 #include "app/yaml_reader.hpp"
 
 namespace nsq::app {
@@ -131,6 +132,8 @@ const char* status_name(RunStatus status) {
       return "invalid";
     case RunStatus::kFailed:
       return "failed";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -235,7 +238,10 @@ std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items,
     BatchResult& result = results[slot];
     result.run = mine[slot];
     const std::string mode = run.mode ? core::mode_name(*run.mode) : "";
-    if (!item.scenario) {
+    if (interrupt_signal() != 0) {
+      result.status = RunStatus::kInterrupted;
+      result.error = "not started: " + signal_name(interrupt_signal());
+    } else if (!item.scenario) {
       result.status = RunStatus::kInvalid;
       result.error = item.error;
     } else {
@@ -251,6 +257,10 @@ std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items,
                                 summary_json(*result.summary, *item.scenario).dump(2) + "\n");
         }
         result.status = RunStatus::kOk;
+      } catch (const Interrupted& interrupted) {
+        result.status = RunStatus::kInterrupted;
+        result.summary.reset();
+        result.error = std::string("stopped: ") + interrupted.what();
       } catch (const std::exception& error) {
         result.status = RunStatus::kFailed;
         result.summary.reset();
@@ -422,6 +432,26 @@ MergedBatch merge_batches(const std::vector<fs::path>& dirs) {
     merged.table.rows.push_back(std::move(row));
   merged.manifest["shard"] = {{"index", 0}, {"count", 1}};
   return merged;
+}
+
+void stop_if_interrupted(const std::vector<BatchItem>& items, const std::vector<BatchRun>& runs,
+                         const std::vector<BatchResult>& results, std::ostream& err) {
+  const int signal = interrupt_signal();
+  if (signal == 0) return;
+  std::string finished;
+  size_t count = 0;
+  for (const BatchResult& result : results) {
+    if (result.status == RunStatus::kInterrupted) continue;
+    const BatchRun& run = runs[result.run];
+    finished += "  " + items[run.item].name + " " +
+                (run.mode ? core::mode_name(*run.mode) : "(no mode)") + ": " +
+                status_name(result.status) + "\n";
+    ++count;
+  }
+  err << "nsq: " << signal_name(signal) << ": stopped; " << count << " of " << results.size()
+      << " runs finished" << (count > 0 ? ":\n" : "\n") << finished
+      << "nsq: summary.csv and batch.json not written (the finished runs' own files are)\n";
+  throw Interrupted(signal);
 }
 
 int batch_exit_status(const SummaryTable& table) {

@@ -36,9 +36,10 @@ Shard parse_shard(const std::string& text);
 std::vector<AvoidanceMode> parse_mode_list(const std::string& text, const std::string& option);
 
 enum class RunStatus {
-  kOk,       ///< ran to the end
-  kInvalid,  ///< the scenario failed validation (ScenarioError); nothing ran
-  kFailed,   ///< the run threw
+  kOk,           ///< ran to the end
+  kInvalid,      ///< the scenario failed validation (ScenarioError); nothing ran
+  kFailed,       ///< the run threw
+  kInterrupted,  ///< SIGINT or SIGTERM stopped it, or came before it started; nothing written
 };
 const char* status_name(RunStatus status);
 
@@ -91,7 +92,9 @@ struct BatchOptions {
 };
 
 /// Runs this shard's runs of `runs` on options.jobs threads, longest first; one run that fails
-/// does not stop the others. Results in run-list order.
+/// does not stop the others. Results in run-list order. After SIGINT or SIGTERM
+/// (interrupt.hpp) the runs under way stop and the rest do not start: their status is
+/// kInterrupted.
 std::vector<BatchResult> run_batch(const std::vector<BatchItem>& items,
                                    const std::vector<BatchRun>& runs, const BatchOptions& options);
 
@@ -120,6 +123,11 @@ struct MergedBatch {
 /// run writes. Throws UsageError when the folders are not the complete, non-overlapping shards
 /// of one batch.
 MergedBatch merge_batches(const std::vector<std::filesystem::path>& dirs);
+
+/// When a signal stopped the batch: reports on `err` which runs finished (name and mode) and
+/// that summary.csv was not written, and throws Interrupted. Does nothing otherwise.
+void stop_if_interrupted(const std::vector<BatchItem>& items, const std::vector<BatchRun>& runs,
+                         const std::vector<BatchResult>& results, std::ostream& err);
 
 /// 2 if a row is `invalid`, else 1 if a row is `failed`, else 0.
 int batch_exit_status(const SummaryTable& table);

@@ -113,6 +113,7 @@ int BatchCommands::run_batch_command() const {
   const std::vector<BatchItem> items = load_batch_items(files_, modes, options.jobs);
   const std::vector<BatchRun> runs = batch_runs(items);
   const std::vector<BatchResult> results = run_batch(items, runs, options);
+  stop_if_interrupted(items, runs, results, std::cerr);
   const SummaryTable table = batch_table(items, runs, results, {});
   write_batch_summary(out, table, batch_manifest("batch", "batch", items, runs, options.shard));
   return finish(table, out, true);
@@ -142,6 +143,7 @@ int BatchCommands::run_sweep_command() const {
   }
   std::cout << "\n";
   const std::vector<BatchResult> results = run_batch(items, runs, options);
+  stop_if_interrupted(items, runs, results, std::cerr);
   const SummaryTable table = batch_table(items, runs, results, sweep_columns(sweep));
   nlohmann::ordered_json manifest = batch_manifest("sweep", sweep.name, items, runs, options.shard);
   write_batch_summary(out, table, manifest);
@@ -175,6 +177,7 @@ int BatchCommands::run_check_command() const {
   }
   const std::vector<BatchRun> runs = batch_runs(items);
   const std::vector<BatchResult> results = run_batch(items, runs, options);
+  stop_if_interrupted(items, runs, results, std::cerr);
   int status = 0;
   for (size_t i = 0; i < items.size(); ++i) {
     const BatchItem& item = items[i];

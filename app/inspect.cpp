@@ -7,6 +7,7 @@
 
 #include "app/inspect_sections.hpp"
 #include "app/json_util.hpp"
+#include "collision/scene.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf_loader.hpp"
@@ -62,10 +63,15 @@ void run_inspect(const InspectOptions& options, std::ostream& out) {
   for (const core::Joint& joint : model.joints) {
     joint_names += (joint_names.empty() ? "" : ", ") + joint.name;
   }
+  if (n <= 6) {
+    throw core::ModelError(options.urdf + ": no redundancy for a 6-D primary task: " +
+                           std::to_string(n) + " movable joints, at least 7 are needed");
+  }
+  collision::check_link_meshes(model);  // a broken mesh is an error here too
   const Eigen::VectorXd q = parse_vector(options.q, "--q");
   if (q.size() != n) {
-    throw UsageError("--q: expected " + std::to_string(n) + " values, one per movable joint (" +
-                     joint_names + "), got " + std::to_string(q.size()));
+    throw UsageError("--q: expected " + std::to_string(n) + " values, one per movable joint of " +
+                     options.urdf + " (" + joint_names + "), got " + std::to_string(q.size()));
   }
   const int ee = options.ee.empty() ? model.last_link() : model.link_index(options.ee);
   if (ee < 0) throw UsageError("--ee: no link named '" + options.ee + "' in " + options.urdf);

@@ -8,6 +8,7 @@
 
 #include "app/batch_cli.hpp"
 #include "app/inspect.hpp"
+#include "app/interrupt.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "collision/mesh.hpp"
@@ -128,6 +129,7 @@ int main(int argc, char** argv) {
     return cli.exit(error) == 0 ? 0 : 2;
   }
 
+  nsq::app::install_interrupt_handlers();
   try {
     if (const std::optional<int> status = batch_commands.run()) return *status;
     if (*inspect_cmd) {
@@ -162,6 +164,10 @@ int main(int argc, char** argv) {
                 << scenario.obstacles.size() << " obstacles, " << scenario.simulation.duration
                 << " s at dt " << scenario.simulation.dt << " s, modes " << modes << "\n";
     }
+  } catch (const nsq::app::Interrupted& error) {
+    std::cerr << "nsq: " << error.what()
+              << ": stopped; an unfinished run writes nothing (no partial files)\n";
+    return error.exit_status();
   } catch (const nsq::app::ScenarioError& error) {
     std::cerr << "nsq: " << error.what() << "\n";
     return 2;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/closed_loop.hpp"
+#include "app/interrupt.hpp"
 #include "app/json_util.hpp"
 #include "collision/scene.hpp"
 #include "core/avoidance_controller.hpp"
@@ -158,6 +159,8 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   }
   const auto started = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
+    // A signal stops the run between ticks; nothing has been written yet.
+    if (k % 256 == 0) throw_if_interrupted();
     const double t = k * dt;
     // One tick; the query on logged samples computes every pair, giving every link's
     // clearance, the cut-off one the field's input.
@@ -254,6 +257,7 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   }
 
   if (write) {
+    throw_if_interrupted();  // an interrupted run writes nothing
     fs::create_directories(options.out_dir);
     write_file_atomically(options.out_dir / "timeseries.csv", csv);
     write_file_atomically(options.out_dir / "summary.json",

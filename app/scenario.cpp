@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/yaml_reader.hpp"
+#include "collision/scene.hpp"
 #include "core/urdf_loader.hpp"
 
 namespace nsq::app {
@@ -21,6 +22,8 @@ namespace fs = std::filesystem;
 
 constexpr std::uintmax_t kMaxScenarioBytes = 1u << 20;  // 1 MiB: a scenario is a few KiB
 constexpr int kMaxDepth = 32;                           // nesting levels of the document
+constexpr size_t kMaxObstacles = 64;                    // each is a mesh loaded and queried
+constexpr double kMaxGravity = 100.0;                   // m/s^2, ten times the Earth's
 
 using yaml::describe;
 using yaml::fnv1a_hex;
@@ -232,6 +235,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
         "dt", sim.dt, [](double x) { return x > 0 && x <= 0.01; }, "a step in (0, 0.01] s");
     sim.duration = r.number("duration", sim.duration, positive, "a duration > 0 (s)");
     sim.gravity = r.vector3("gravity", sim.gravity);
+    if (sim.gravity.norm() > kMaxGravity) {
+      r.fail_at_key("gravity", "expected a gravity of at most " + std::to_string(kMaxGravity) +
+                                   " m/s^2 in magnitude");
+    }
     sim.log_rate = r.number(
         "log_rate", sim.log_rate, [&](double x) { return x > 0 && x <= 1.0 / sim.dt + 1e-9; },
         "a rate in (0, 1/dt] Hz");
@@ -253,8 +260,42 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     const core::Model& model = s.model;
     s.robot.ee = r.text("ee", model.links[model.last_link()].name);
-    if (model.link_index(s.robot.ee) < 0) {
-      r.fail_at_key("ee", "no link named '" + s.robot.ee + "' in " + s.robot.urdf);
+    const int ee = model.link_index(s.robot.ee);
+    if (ee < 0) r.fail_at_key("ee", "no link named '" + s.robot.ee + "' in " + s.robot.urdf);
+    // The controller drives every joint: they must all move the end effector (a serial chain),
+    // and more of them than the 6-D primary task uses, or there is no null space to avoid in.
+    const int ee_joint = model.links[ee].joint;
+    const std::vector<int> none;
+    const std::vector<int>& chain = ee_joint >= 0 ? model.supports[ee_joint] : none;
+    for (int j = 0; j < model.nq(); ++j) {
+      if (std::find(chain.begin(), chain.end(), j) == chain.end()) {
+        r.fail_at_key("ee", s.robot.urdf + ": not a serial chain to '" + s.robot.ee + "': joint '" +
+                                model.joints[j].name + "' does not move it");
+      }
+    }
+    if (model.nq() <= 6) {
+      r.fail_at_key("urdf", s.robot.urdf + ": no redundancy for the 6-D primary task: " +
+                                std::to_string(model.nq()) + " joints move '" + s.robot.ee +
+                                "', at least 7 are needed for a null space");
+    }
+    // A joint that moves no mass makes the joint-space inertia singular: no torque control.
+    std::vector<double> moved(model.nq(), 0.0);
+    for (int i = 0; i < model.nq(); ++i) {
+      for (int j : model.supports[i])
+        moved[j] += model.joints[i].body.mass;
+    }
+    for (int j = 0; j < model.nq(); ++j) {
+      if (!(moved[j] > 0)) {
+        r.fail_at_key("urdf", s.robot.urdf + ": joint '" + model.joints[j].name +
+                                  "' moves no mass (no link after it has an <inertial>): the "
+                                  "joint-space inertia is singular");
+      }
+    }
+    // Load the robot's collision meshes now, so that a broken one fails here, not in a run.
+    try {
+      collision::check_link_meshes(model);
+    } catch (const collision::MeshError& e) {
+      r.fail_at_key("urdf", e.what());
     }
     const YAML::Node q0 = r.take("q0");
     if (q0.IsDefined()) {
@@ -278,6 +319,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
     const YAML::Node v0 = r.take("v0");
     s.robot.v0 = v0.IsDefined() ? r.vector_of(v0, "v0", model.nq())
                                 : Eigen::VectorXd::Zero(model.nq()).eval();
+    for (int i = 0; i < model.nq(); ++i) {
+      const core::Joint& j = model.joints[i];
+      if (j.velocity_limit > 0 && std::abs(s.robot.v0[i]) > j.velocity_limit) {
+        r.fail(v0[i], "v0",
+               "joint " + j.name + " = " + std::to_string(s.robot.v0[i]) +
+                   " exceeds its velocity limit " + std::to_string(j.velocity_limit));
+      }
+    }
     r.finish();
   }
   const core::Model& model = s.model;
@@ -372,6 +421,11 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (node.IsDefined()) {
       if (!node.IsSequence()) {
         top.fail(node, "obstacles", "expected a list of obstacles, got " + describe(node));
+      }
+      if (node.size() > kMaxObstacles) {
+        top.fail(node, "obstacles",
+                 "expected at most " + std::to_string(kMaxObstacles) + " obstacles, got " +
+                     std::to_string(node.size()));
       }
       std::set<std::string> names;
       for (size_t i = 0; i < node.size(); ++i) {

@@ -21,8 +21,11 @@ std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
       return "nothing";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar: {
+      constexpr size_t kShown = 60;  // a long value is cut in the message
+      const std::string& text = node.Scalar();
+      return "'" + (text.size() > kShown ? text.substr(0, kShown) + "...'" : text + "'");
+    }
     case YAML::NodeType::Sequence:
       return "a list";
     case YAML::NodeType::Map:
@@ -32,28 +35,135 @@ std::string describe(const YAML::Node& node) {
   }
 }
 
-int depth_of(const YAML::Node& node) {
-  int deepest = 0;
-  if (node.IsMap()) {
-    for (const auto& item : node)
-      deepest = std::max(deepest, depth_of(item.second));
-  } else if (node.IsSequence()) {
-    for (const auto& item : node)
-      deepest = std::max(deepest, depth_of(item));
-  } else {
-    return 0;
+namespace {
+
+// Walks the node graph with an alias-expanded value count and a depth cut-off, so that an alias
+// bomb ("billion laughs") or a self-referencing anchor ends the walk instead of hanging it.
+struct DepthWalk {
+  long visited = 0;
+  long max_values = 0;
+  int max_depth = 0;
+  bool too_many = false;
+
+  int depth(const YAML::Node& node, int level) {
+    if (too_many || ++visited > max_values) {
+      too_many = true;
+      return 0;
+    }
+    if (!node.IsMap() && !node.IsSequence()) return 0;
+    if (level >= max_depth) return 1;  // deep enough to fail; stop descending
+    int deepest = 0;
+    for (const auto& item : node) {
+      deepest = std::max(deepest, depth(node.IsMap() ? item.second : item, level + 1));
+      if (too_many) break;
+    }
+    return deepest + 1;
   }
-  return deepest + 1;
+};
+
+}  // namespace
+
+int depth_of(const YAML::Node& node, int max_depth, long max_values) {
+  DepthWalk walk;
+  walk.max_values = max_values;
+  walk.max_depth = max_depth;
+  const int depth = walk.depth(node, 0);
+  return walk.too_many ? -1 : depth;
+}
+
+TextNesting text_nesting(const std::string& content) {
+  TextNesting result;
+  int flow = 0;
+  char quote = 0;          // the open quote, or 0
+  bool line_start = true;  // still in the line's indentation and "- " indicators
+  int line_level = 0;      // indentation columns plus indicators of this line
+  int line = 1;
+  char previous = '\n';  // the last character that is not a space, or '\n'
+  for (size_t i = 0; i < content.size(); ++i) {
+    const char c = content[i];
+    if (c == '\n') {
+      ++line;
+      line_start = true;
+      line_level = 0;
+      previous = '\n';
+      continue;
+    }
+    if (quote != 0) {
+      if (quote == '"' && c == '\\') {
+        ++i;  // an escaped character
+      } else if (c == quote) {
+        if (quote == '\'' && i + 1 < content.size() && content[i + 1] == '\'') {
+          ++i;  // '' inside single quotes
+        } else {
+          quote = 0;
+        }
+      }
+      continue;
+    }
+    if (line_start) {
+      const bool indicator =
+          (c == '-' || c == '?') && (i + 1 == content.size() || content[i + 1] == ' ' ||
+                                     content[i + 1] == '\n' || content[i + 1] == '\r');
+      if (c == ' ' || c == '\t' || indicator) {
+        ++line_level;
+        if (flow + line_level > result.levels) {
+          result.levels = flow + line_level;
+          result.line = line;
+        }
+        if (c == ' ' || c == '\t') continue;
+      } else {
+        line_start = false;
+      }
+    }
+    if (c == '#' &&
+        (previous == '\n' || i == 0 || content[i - 1] == ' ' || content[i - 1] == '\t')) {
+      while (i + 1 < content.size() && content[i + 1] != '\n')
+        ++i;  // a comment runs to the end of the line
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    // Quotes and brackets open only where a value starts, not inside a plain scalar (a[b).
+    const bool value_starts = previous == '\n' || previous == ':' || previous == '-' ||
+                              previous == ',' || previous == '[' || previous == '{' ||
+                              previous == '?';
+    if ((c == '"' || c == '\'') && value_starts) {
+      quote = c;
+    } else if ((c == '[' || c == '{') && value_starts) {
+      ++flow;
+      if (flow + line_level > result.levels) {
+        result.levels = flow + line_level;
+        result.line = line;
+      }
+    } else if ((c == ']' || c == '}') && flow > 0) {
+      --flow;
+    }
+    previous = c;
+  }
+  return result;
 }
 
 YAML::Node parse_document(const std::string& content, const std::string& file, int max_depth) {
+  // yaml-cpp parses recursively: bound the nesting on the text first, so that a deep document
+  // fails with a message instead of overflowing the stack.
+  const TextNesting nesting = text_nesting(content);
+  if (nesting.levels > kTextNestingFactor * max_depth) {
+    throw ScenarioError(file + ":" + std::to_string(nesting.line) +
+                        ": (document): nested or indented deeper than " +
+                        std::to_string(kTextNestingFactor * max_depth) +
+                        " levels (brackets, indentation columns and list dashes)");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(content);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
-  if (depth_of(root) > max_depth) {
+  const int depth = depth_of(root, max_depth + 1, kMaxValues);
+  if (depth < 0) {
+    throw ScenarioError(file + ":1: (document): more than " + std::to_string(kMaxValues) +
+                        " values once aliases are expanded");
+  }
+  if (depth > max_depth) {
     throw ScenarioError(file + ":1: (document): nested deeper than " + std::to_string(max_depth) +
                         " levels");
   }
@@ -72,7 +182,8 @@ MapReader::MapReader(const std::string& file, const YAML::Node& node, std::strin
 }
 
 void MapReader::fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
-  const int line = at.Mark().line >= 0 ? at.Mark().line + 1 : node_.Mark().line + 1;
+  // A node without a position (an empty document) is reported at line 1.
+  const int line = std::max(1, at.Mark().line >= 0 ? at.Mark().line + 1 : node_.Mark().line + 1);
   throw ScenarioError(file_ + ":" + std::to_string(line) + ": " + qualified(key) + ": " + what);
 }
 
@@ -88,7 +199,7 @@ std::string MapReader::qualified(const std::string& key) const {
 
 int MapReader::line_of(const std::string& key) const {
   auto it = keys_.find(key);
-  return (it != keys_.end() ? it->second : node_.Mark().line) + 1;
+  return std::max(1, (it != keys_.end() ? it->second : node_.Mark().line) + 1);
 }
 
 YAML::Node MapReader::take(const std::string& key) {

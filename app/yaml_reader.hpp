@@ -23,11 +23,29 @@ std::string fnv1a_hex(const std::string& bytes);
 /// "nothing", "'scalar'", "a list", "a mapping": what a value is, for error messages.
 std::string describe(const YAML::Node& node);
 
-/// Nesting levels of a document (a scalar is 0).
-int depth_of(const YAML::Node& node);
+/// Values (scalars, lists, mappings) a document may hold, counted with aliases expanded.
+constexpr long kMaxValues = 200000;
+/// The text-level nesting bound is this many times the document's `max_depth`: indentation
+/// columns count as levels there, so the bound is looser than the parsed depth.
+constexpr int kTextNestingFactor = 8;
 
-/// Parses `content` (the text of `file`), failing with `FILE:LINE: invalid YAML: ...` or
-/// when nested deeper than `max_depth` levels.
+/// Nesting levels of a document (a scalar is 0), counting at most `max_depth` levels; −1 when
+/// the walk meets more than `max_values` values (aliases expanded: an alias bomb, a cycle).
+int depth_of(const YAML::Node& node, int max_depth, long max_values);
+
+/// An upper bound on a YAML text's nesting, found without parsing it: on each line, the
+/// indentation columns and leading "- "/"? " indicators plus the open flow brackets ([ {)
+/// outside quotes and comments. `line` (1-based) is where the bound is reached.
+struct TextNesting {
+  int levels = 0;
+  int line = 1;
+};
+TextNesting text_nesting(const std::string& content);
+
+/// Parses `content` (the text of `file`), failing with `FILE:LINE: ...` messages when its text
+/// nests deeper than kTextNestingFactor · `max_depth` (checked before yaml-cpp, which recurses,
+/// sees it), when it is not valid YAML, when it holds more than kMaxValues values with aliases
+/// expanded, or when it is nested deeper than `max_depth` levels.
 YAML::Node parse_document(const std::string& content, const std::string& file, int max_depth);
 
 /// Reads one YAML mapping strictly: every key must be consumed, and each value is checked for

@@ -15,7 +15,13 @@ namespace fs = std::filesystem;
 
 // Collects the meshes of the node tree; vertices are transformed by the node's world matrix.
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-             const Eigen::Vector3d& scale, TriangleMesh& out, int& non_triangles) {
+             const Eigen::Vector3d& scale, TriangleMesh& out, int& non_triangles, int& bad_indices,
+             int depth = 0) {
+  constexpr int kMaxNodeDepth = 256;  // a scene graph this deep is not a collision mesh
+  if (depth > kMaxNodeDepth) {
+    throw MeshError(std::string("its scene graph is nested deeper than ") +
+                    std::to_string(kMaxNodeDepth) + " levels");
+  }
   const aiMatrix4x4 world = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
@@ -30,13 +36,18 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
         ++non_triangles;
         continue;
       }
+      if (face.mIndices[0] >= mesh.mNumVertices || face.mIndices[1] >= mesh.mNumVertices ||
+          face.mIndices[2] >= mesh.mNumVertices) {
+        ++bad_indices;
+        continue;
+      }
       out.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
                                  offset + static_cast<int>(face.mIndices[1]),
                                  offset + static_cast<int>(face.mIndices[2]));
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) {
-    collect(scene, *node.mChildren[c], world, scale, out, non_triangles);
+    collect(scene, *node.mChildren[c], world, scale, out, non_triangles, bad_indices, depth + 1);
   }
 }
 
@@ -103,16 +114,25 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
 
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.
-  const aiScene* scene = importer.ReadFile(
-      source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const aiScene* scene =
+      importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                    aiProcess_SortByPType | aiProcess_ValidateDataStructure);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw fail(std::string("cannot be read as a mesh: ") + importer.GetErrorString());
   }
 
   TriangleMesh mesh;
   mesh.source = source;
-  int non_triangles = 0;
-  collect(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale, mesh, non_triangles);
+  int non_triangles = 0, bad_indices = 0;
+  try {
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale, mesh, non_triangles,
+            bad_indices);
+  } catch (const MeshError& e) {
+    throw fail(e.what());
+  }
+  if (bad_indices > 0) {
+    throw fail(std::to_string(bad_indices) + " faces name vertices that do not exist");
+  }
   if (non_triangles > 0) {
     throw fail("not a triangle mesh: " + std::to_string(non_triangles) +
                " faces are points or lines");

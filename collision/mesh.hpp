@@ -33,7 +33,9 @@ struct TriangleMesh {
 
 struct MeshLoadOptions {
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< applied per axis to every vertex
-  std::uintmax_t max_file_bytes = 512ull << 20;     ///< larger files are refused
+  /// Larger files are refused before parsing (bytes): 32 MiB holds a binary STL of 670 000
+  /// triangles, far more than a collision mesh needs, and loads in about a second.
+  std::uintmax_t max_file_bytes = 32ull << 20;
 };
 
 /// Loads every mesh of a file assimp reads (OBJ, STL, DAE, PLY, ...), with node transforms

@@ -138,4 +138,19 @@ void compute_distances(const Scene& scene, SceneData& data,
   }
 }
 
+void check_link_meshes(const core::Model& model) {
+  for (const core::Link& link : model.links) {
+    for (const core::CollisionGeometry& g : link.collisions) {
+      if (g.kind != core::CollisionGeometry::Kind::kMesh) continue;
+      MeshLoadOptions options;
+      options.scale = g.mesh_scale;
+      try {
+        load_mesh(g.mesh_path, options);
+      } catch (const MeshError& e) {
+        throw MeshError(model.source + ": link '" + link.name + "': " + e.what());
+      }
+    }
+  }
+}
+
 }  // namespace nsq::collision

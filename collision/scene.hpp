@@ -32,6 +32,11 @@ struct LinkObstacleDistance {
   bool degenerate = false;
 };
 
+/// Loads every mesh the model's collision elements name (with their scales), so that a broken
+/// one is reported before anything runs. Throws MeshError naming the model's file, the link and
+/// the mesh file.
+void check_link_meshes(const core::Model& model);
+
 struct SceneData;
 struct QueryOptions;
 

@@ -4,11 +4,14 @@
 
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace nsq::core {
@@ -53,6 +56,54 @@ std::vector<fs::path> split_path_list(const char* value) {
   return out;
 }
 
+// The deepest element nesting of an XML text, found by a scan that skips comments, processing
+// instructions, declarations, CDATA and quoted attribute values; stops counting past `limit`.
+// TinyXML-2 (under urdfdom) parses recursively, so a deep document must be refused first.
+int element_depth(const std::string& xml, int limit) {
+  int depth = 0, deepest = 0;
+  size_t i = 0;
+  const auto skip_past = [&](const char* end) {
+    const size_t at = xml.find(end, i);
+    i = at == std::string::npos ? xml.size() : at + std::strlen(end);
+  };
+  while (i < xml.size() && deepest <= limit) {
+    if (xml[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      skip_past("?>");
+    } else if (xml.compare(i, 2, "<!") == 0) {
+      skip_past(">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      depth = std::max(0, depth - 1);
+      skip_past(">");
+    } else {
+      // A start tag: find its end outside quoted attribute values.
+      char quote = 0;
+      size_t j = i + 1;
+      for (; j < xml.size(); ++j) {
+        const char c = xml[j];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      const bool empty = j < xml.size() && j > i + 1 && xml[j - 1] == '/';
+      if (!empty) deepest = std::max(deepest, ++depth);
+      i = j + 1;
+    }
+  }
+  return deepest;
+}
+
 class Builder {
  public:
   Builder(const std::string& source, fs::path base_dir, const UrdfOptions& options)
@@ -78,6 +129,11 @@ class Builder {
   [[noreturn]] void fail(const std::string& what) const { throw ModelError(source_ + ": " + what); }
 
   void add_link(const urdf::Link& urdf_link, int joint, const Eigen::Isometry3d& placement) {
+    // urdfdom does not reject every closed chain: a link reached twice is one.
+    if (!visited_.insert(urdf_link.name).second) {
+      fail("link '" + urdf_link.name +
+           "' is reached twice from the root: a kinematic loop (URDF describes a tree)");
+    }
     Link link;
     link.name = urdf_link.name;
     link.joint = joint;
@@ -97,6 +153,9 @@ class Builder {
     for (const urdf::JointSharedPtr& urdf_joint : urdf_link.child_joints) {
       const urdf::LinkConstSharedPtr child = find_child(urdf_link, urdf_joint->child_link_name);
       const Eigen::Isometry3d origin = to_isometry(urdf_joint->parent_to_joint_origin_transform);
+      if (!origin.matrix().allFinite()) {
+        fail("joint '" + urdf_joint->name + "': the origin must be finite (xyz and rpy)");
+      }
       if (urdf_joint->type == urdf::Joint::FIXED) {
         add_link(*child, joint, placement * origin);
         continue;
@@ -154,11 +213,20 @@ class Builder {
       }
       joint.velocity_limit = urdf_joint.limits->velocity;
       joint.effort_limit = urdf_joint.limits->effort;
-      if (joint.velocity_limit < 0 || joint.effort_limit < 0) {
-        fail(where + "velocity and effort limits must be >= 0");
+      if (!(joint.velocity_limit >= 0) || !(joint.effort_limit >= 0) ||
+          !std::isfinite(joint.velocity_limit) || !std::isfinite(joint.effort_limit)) {
+        fail(where + "velocity and effort limits must be finite and >= 0");
+      }
+      if (std::isnan(joint.lower) || std::isnan(joint.upper)) {
+        fail(where + "position limits must be numbers");
       }
     }
-    if (urdf_joint.dynamics) joint.damping = urdf_joint.dynamics->damping;
+    if (urdf_joint.dynamics) {
+      joint.damping = urdf_joint.dynamics->damping;
+      if (!std::isfinite(joint.damping) || joint.damping < 0) {
+        fail(where + "damping must be finite and >= 0");
+      }
+    }
     model_.joints.push_back(std::move(joint));
     return model_.nq() - 1;
   }
@@ -166,24 +234,25 @@ class Builder {
   Inertial read_inertial(const urdf::Link& link) const {
     const urdf::Inertial& in = *link.inertial;
     const std::string where = "link '" + link.name + "' inertial: ";
-    if (!std::isfinite(in.mass) || in.mass < 0) {
-      fail(where + "mass must be finite and >= 0, got " + std::to_string(in.mass));
+    // An <inertial> describes a body: a massless link leaves it out.
+    if (!std::isfinite(in.mass) || !(in.mass > 0)) {
+      fail(where + "mass must be finite and > 0 (leave <inertial> out for a massless link), got " +
+           std::to_string(in.mass));
     }
     Eigen::Matrix3d tensor;
     tensor << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (!tensor.allFinite()) fail(where + "inertia must be finite");
-    if (in.mass > 0) {
-      // A physical tensor is positive definite and its principal moments satisfy the triangle
-      // inequality; allow a rounding tolerance relative to the trace.
-      const Eigen::Vector3d moments =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(tensor).eigenvalues();  // ascending
-      const double tolerance = 1e-12 * std::max(tensor.trace(), 1e-300);
-      if (moments[0] <= 0) fail(where + "inertia tensor is not positive definite");
-      if (moments[0] + moments[1] < moments[2] - tolerance) {
-        fail(where + "principal moments break the triangle inequality");
-      }
+    // A physical tensor is positive definite and its principal moments satisfy the triangle
+    // inequality; allow a rounding tolerance relative to the trace.
+    const Eigen::Vector3d moments =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(tensor).eigenvalues();  // ascending
+    const double tolerance = 1e-12 * std::max(tensor.trace(), 1e-300);
+    if (moments[0] <= 0) fail(where + "inertia tensor is not positive definite");
+    if (moments[0] + moments[1] < moments[2] - tolerance) {
+      fail(where + "principal moments break the triangle inequality");
     }
     const Eigen::Isometry3d origin = to_isometry(in.origin);
+    if (!origin.matrix().allFinite()) fail(where + "the origin must be finite (xyz and rpy)");
     Inertial out;
     out.mass = in.mass;
     out.com = origin.translation();
@@ -196,6 +265,7 @@ class Builder {
     CollisionGeometry geometry;
     geometry.name = collision.name;
     geometry.origin = to_isometry(collision.origin);
+    if (!geometry.origin.matrix().allFinite()) fail(where + "the origin must be finite");
     const urdf::Geometry& g = *collision.geometry;
     switch (g.type) {
       case urdf::Geometry::MESH: {
@@ -207,14 +277,18 @@ class Builder {
                "') does not exist");
         }
         geometry.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-        if (!(geometry.mesh_scale.array() > 0).all()) fail(where + "mesh scale must be > 0");
+        if (!geometry.mesh_scale.allFinite() || !(geometry.mesh_scale.array() > 0).all()) {
+          fail(where + "mesh scale must be finite and > 0");
+        }
         break;
       }
       case urdf::Geometry::BOX: {
         const auto& box = static_cast<const urdf::Box&>(g);
         geometry.kind = CollisionGeometry::Kind::kBox;
         geometry.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-        if (!(geometry.box_size.array() > 0).all()) fail(where + "box size must be > 0");
+        if (!geometry.box_size.allFinite() || !(geometry.box_size.array() > 0).all()) {
+          fail(where + "box size must be finite and > 0");
+        }
         break;
       }
       case urdf::Geometry::CYLINDER: {
@@ -222,7 +296,8 @@ class Builder {
         geometry.kind = CollisionGeometry::Kind::kCylinder;
         geometry.radius = cylinder.radius;
         geometry.length = cylinder.length;
-        if (!(geometry.radius > 0 && geometry.length > 0)) {
+        if (!(geometry.radius > 0 && geometry.length > 0) || !std::isfinite(geometry.radius) ||
+            !std::isfinite(geometry.length)) {
           fail(where + "cylinder radius and length must be > 0");
         }
         break;
@@ -230,7 +305,9 @@ class Builder {
       case urdf::Geometry::SPHERE: {
         geometry.kind = CollisionGeometry::Kind::kSphere;
         geometry.radius = static_cast<const urdf::Sphere&>(g).radius;
-        if (!(geometry.radius > 0)) fail(where + "sphere radius must be > 0");
+        if (!(geometry.radius > 0) || !std::isfinite(geometry.radius)) {
+          fail(where + "sphere radius must be finite and > 0");
+        }
         break;
       }
       default:
@@ -243,6 +320,7 @@ class Builder {
   fs::path base_dir_;
   const UrdfOptions& options_;
   Model model_;
+  std::set<std::string> visited_;
 };
 
 }  // namespace
@@ -279,6 +357,11 @@ std::filesystem::path resolve_mesh_uri(const std::string& uri, const std::string
 
 Model load_urdf_string(const std::string& xml, const std::string& source,
                        const std::filesystem::path& base_dir, const UrdfOptions& options) {
+  constexpr int kMaxElementDepth = 64;  // a URDF nests four levels
+  if (element_depth(xml, kMaxElementDepth) > kMaxElementDepth) {
+    throw ModelError(source + ": XML elements nested deeper than " +
+                     std::to_string(kMaxElementDepth) + " levels: not a URDF");
+  }
   urdf::ModelInterfaceSharedPtr urdf;
   CollectingHandler handler;
   {
@@ -299,6 +382,12 @@ Model load_urdf(const std::filesystem::path& path, const UrdfOptions& options) {
   std::error_code error;
   if (!fs::exists(path, error)) throw ModelError(source + ": no such file");
   if (!fs::is_regular_file(path, error)) throw ModelError(source + ": not a regular file");
+  const std::uintmax_t bytes = fs::file_size(path, error);
+  if (error) throw ModelError(source + ": cannot read the file size: " + error.message());
+  if (bytes > options.max_file_bytes) {
+    throw ModelError(source + ": the file has " + std::to_string(bytes) +
+                     " bytes, more than the limit of " + std::to_string(options.max_file_bytes));
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) throw ModelError(source + ": cannot be opened for reading");
   std::stringstream buffer;

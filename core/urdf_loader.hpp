@@ -1,6 +1,7 @@
 #pragma once
 // Loading a core::Model from a URDF file through urdfdom.
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -21,12 +22,16 @@ struct UrdfOptions {
   std::vector<std::filesystem::path> package_path;
   /// Check that every mesh file a collision element names exists.
   bool require_meshes = true;
+  /// Larger URDF files are refused before parsing (bytes; a robot description is KiB).
+  std::uintmax_t max_file_bytes = 8ull << 20;
 };
 
 /// Loads the URDF at `path`. Revolute, continuous and prismatic joints become movable joints;
 /// fixed joints merge their child into the parent's body. Throws ModelError naming `path` for
-/// a missing or unreadable file, invalid XML or URDF, unsupported joints (floating, planar),
-/// invalid inertials, and mesh URIs that do not resolve to an existing file.
+/// a missing, unreadable or too large file, invalid XML or URDF, unsupported joints (floating,
+/// planar, mimic), a zero or non-finite axis, non-finite origins, limits or damping, invalid
+/// inertials (mass not > 0, inertia not positive definite or breaking the triangle
+/// inequality), and mesh URIs that do not resolve to an existing file.
 Model load_urdf(const std::filesystem::path& path, const UrdfOptions& options = {});
 
 /// Same, from URDF text; `source` names it in errors and relative mesh URIs resolve from

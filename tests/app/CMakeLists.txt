@@ -17,7 +17,10 @@ nsq_add_unit_test(app_inspect_distances_test SOURCES inspect_distances_test.cpp
   LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_inspect_distances_test nsq)
 # Wraps malloc to count every allocation of a closed-loop tick: keep it alone in its binary.
-nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp LIBS nsq::app)
+# Not under the sanitizers, whose allocator does not end in glibc's malloc.
+if(NOT NSQ_SANITIZE)
+  nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp LIBS nsq::app)
+endif()
 
 # Batches, sweeps and expectations.
 nsq_add_unit_test(app_summary_table_test SOURCES summary_table_test.cpp LIBS nsq::app)
@@ -36,3 +39,10 @@ foreach(scenario ${NSQ_APPROACH_SCENARIOS})
   add_test(NAME scenario.approaches.${stem} COMMAND nsq check ${scenario} --jobs 1)
   set_tests_properties(scenario.approaches.${stem} PROPERTIES LABELS scenario)
 endforeach()
+
+# Malformed scenario, URDF and mesh files through the real binary (tests/data/*/bad/).
+nsq_add_unit_test(app_hostile_input_test SOURCES hostile_input_test.cpp)
+add_dependencies(app_hostile_input_test nsq)
+# SIGINT and SIGTERM sent to running nsq processes.
+nsq_add_unit_test(app_interrupt_test SOURCES interrupt_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_interrupt_test nsq)
