@@ -126,6 +126,10 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau_secondary.setZero();
   data.active.clear();
   for (const LinkProximity& p : proximities) {
+    if (!std::isfinite(p.distance) || !p.normal.allFinite() || !p.p_link.allFinite()) {
+      ++data.skipped_pairs;
+      continue;
+    }
     if (!(p.distance < options.field.rho0)) continue;
     LinkAvoidance out;
     out.link = p.link;
@@ -168,13 +172,18 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
 
   // Torque limits.
   data.saturated = false;
+  bool non_finite = false;
   for (int i = 0; i < model.nq(); ++i) {
     const double limit = options.torque_limits[i];
-    if (std::abs(data.tau[i]) > limit) {
+    if (!std::isfinite(data.tau[i])) {
+      data.tau[i] = 0.0;
+      non_finite = true;
+    } else if (std::abs(data.tau[i]) > limit) {
       data.tau[i] = std::copysign(limit, data.tau[i]);
       data.saturated = true;
     }
   }
+  if (non_finite) ++data.non_finite_ticks;
 }
 
 }  // namespace nsq::core

@@ -94,8 +94,11 @@ struct ControllerData {
   Eigen::VectorXd tau;            ///< commanded torque after clamping, N·m
   Eigen::VectorXd tau_avoidance;  ///< the avoidance part of τ (null-projected, or direct in full)
   Eigen::Vector3d position_error = Eigen::Vector3d::Zero();  ///< target − actual, m
-  double rotation_error = 0.0;        ///< angle between target and actual orientation, rad
-  bool saturated = false;             ///< a torque was clamped in the last tick
+  double rotation_error = 0.0;  ///< angle between target and actual orientation, rad
+  bool saturated = false;       ///< a torque was clamped in the last tick
+  /// Numerical warnings, counted over the run (MuJoCo-style), not printed per tick.
+  long skipped_pairs = 0;     ///< proximities with a non-finite distance, point or normal: ignored
+  long non_finite_ticks = 0;  ///< ticks whose torque had a NaN or Inf entry (set to 0 there)
   std::vector<LinkAvoidance> active;  ///< pairs within ρ_0 (capacity reserved)
   NullSpaceProjector projector;       ///< the last tick's projector
   // Scratch.
@@ -110,7 +113,12 @@ void hold_current_pose(const Model& model, int ee, ControllerData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// One control tick at state (q, q̇) with the link–obstacle pairs the scene query found: fills
-/// data.tau and the per-tick results. Pairs beyond ρ_0 are ignored. Allocation-free once
+/// data.tau and the per-tick results. Pairs beyond ρ_0 are ignored; so are pairs with a
+/// non-finite distance, witness point or normal (counted in data.skipped_pairs). Under
+/// penetration (ρ < 0) the field's magnitude is its bounded maximum at ρ_min and its direction
+/// the signed-distance normal. Every entry of data.tau is finite and within the torque limits:
+/// a non-finite entry (which only a broken model or state could give) is replaced by 0 and
+/// counted in data.non_finite_ticks. Allocation-free once
 /// `data.active` has capacity for the pairs. Preconditions: options.torque_limits has n
 /// entries; `ee` is a link index.
 void compute_control(const Model& model, int ee, const ControllerOptions& options,

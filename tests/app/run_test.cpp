@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -163,6 +164,53 @@ TEST(Fig5, OutputsHaveTheDocumentedShape) {
   }
   EXPECT_EQ(rows, 800);
   fs::remove_all(dir);
+}
+
+// An obstacle that starts 2 cm deep in link 4: every mode runs to the end, the time series holds
+// only finite torques and forces, and the torques stay within the limits.
+TEST(Robustness, ObstacleStartingInsideALinkRunsToCompletion) {
+  const Scenario scenario =
+      load_scenario(test::source_path("tests/data/scenarios/obstacle_inside_link.yaml"));
+  for (AvoidanceMode mode : {AvoidanceMode::kNone, AvoidanceMode::kUnprojected,
+                             AvoidanceMode::kProjected, AvoidanceMode::kFull}) {
+    SCOPED_TRACE(core::mode_name(mode));
+    const fs::path dir = temp_dir(std::string("inside_") + core::mode_name(mode));
+    RunOptions options;
+    options.out_dir = dir;
+    const RunSummary summary = run_scenario(scenario, mode, options);
+    EXPECT_EQ(summary.steps, 500);
+    EXPECT_LT(summary.min_clearance_m, -0.01);  // it did start inside
+    EXPECT_TRUE(std::isfinite(summary.peak_force_N));
+    EXPECT_TRUE(std::isfinite(summary.ee_pos_drift_max_m));
+    EXPECT_TRUE(std::isfinite(summary.peak_null_torque_Nm));
+    // Every tau, tau_avoid, raw_ and applied_ cell of the time series is a finite number.
+    std::istringstream csv(read(dir / "timeseries.csv"));
+    std::string line;
+    std::getline(csv, line);
+    std::vector<std::string> header;
+    for (std::istringstream cells(line); std::getline(cells, line, ',');)
+      header.push_back(line);
+    const Eigen::VectorXd limits = scenario.controller.torque_limits;
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      std::istringstream cells(line);
+      std::string cell;
+      for (size_t c = 0; std::getline(cells, cell, ','); ++c) {
+        const std::string& name = header.at(c);
+        if (name.rfind("tau", 0) != 0 && name.rfind("raw_", 0) != 0 &&
+            name.rfind("applied_", 0) != 0)
+          continue;
+        const double value = std::stod(cell);
+        EXPECT_TRUE(std::isfinite(value)) << name << " at row " << rows;
+        if (name.rfind("tau", 0) == 0 && name.rfind("tau_avoid", 0) != 0) {
+          EXPECT_LE(std::abs(value), limits[std::stoi(name.substr(3)) - 1] + 1e-9) << name;
+        }
+      }
+      ++rows;
+    }
+    EXPECT_EQ(rows, 50);
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace

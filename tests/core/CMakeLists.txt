@@ -7,5 +7,10 @@ nsq_add_unit_test(core_null_space_quality_test SOURCES null_space_quality_test.c
 nsq_add_unit_test(core_singularity_test SOURCES singularity_test.cpp LIBS nsq::core)
 nsq_add_unit_test(core_projected_force_test SOURCES projected_force_test.cpp LIBS nsq::core)
 # Counts every malloc of the executable (glibc wrapper): keep it alone in its own binary.
-nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp LIBS nsq::core)
+# Not under the sanitizers, whose allocator does not end in glibc's malloc.
+if(NOT NSQ_SANITIZE)
+  nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp LIBS nsq::core)
+endif()
 nsq_add_unit_test(core_avoidance_controller_test SOURCES avoidance_controller_test.cpp LIBS nsq::core)
+nsq_add_unit_test(core_numerical_edge_test SOURCES numerical_edge_test.cpp LIBS nsq::core)
+nsq_add_unit_test(core_property_test SOURCES property_test.cpp LIBS nsq::core)
