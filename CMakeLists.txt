@@ -11,6 +11,24 @@ endif()
 
 option(NSQ_BUILD_TESTS "Build the unit and scenario tests" ON)
 option(NSQ_BUILD_BENCHMARKS "Build the Google Benchmark suite in tests/bench" OFF)
+option(NSQ_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+option(NSQ_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+
+if(NSQ_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NSQ_FUZZ needs clang++ (libFuzzer): configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=address,fuzzer-no-link -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
+
+if(NSQ_SANITIZE)
+  # Every target, tests included: a finding aborts the process with a report (make test-sanitize).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -41,4 +59,8 @@ add_subdirectory(app)
 if(NSQ_BUILD_TESTS OR NSQ_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(NSQ_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -12,11 +12,17 @@ DEBIAN_PACKAGES := \
   libeigen3-dev liburdfdom-dev libconsole-bridge-dev \
   libbullet-dev libfcl-dev libccd-dev libassimp-dev \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  clang libclang-rt-14-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test test-unit test-scenario bench format format-check clean
+SANITIZE_BUILD_DIR ?= build-sanitize
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps configure build demo test test-unit test-scenario test-sanitize fuzz bench \
+  format format-check clean
 
 all: build
 
@@ -50,6 +56,32 @@ test-unit: build
 test-scenario: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -L scenario
 
+# Every unit and scenario test built with AddressSanitizer and UndefinedBehaviorSanitizer
+# (g++, RelWithDebInfo, its own build folder). A finding aborts the test that made it.
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNSQ_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS) -L 'unit|scenario'
+
+# libFuzzer (clang) on the scenario reader and the URDF loader, FUZZ_SECONDS each, seeded from
+# scenarios/, tests/data/ and assets/; the corpora grow in $(FUZZ_BUILD_DIR)/corpus/ and
+# anything found is written to $(FUZZ_BUILD_DIR)/findings/ (the target fails).
+fuzz: deps
+	CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNSQ_FUZZ=ON \
+	  -DNSQ_BUILD_TESTS=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target fuzz_scenario fuzz_urdf
+	mkdir -p $(FUZZ_BUILD_DIR)/corpus/scenario $(FUZZ_BUILD_DIR)/corpus/urdf $(FUZZ_BUILD_DIR)/findings
+	cp scenarios/*/*.yaml tests/data/scenarios/*.yaml tests/data/scenarios/bad/*.yaml \
+	  $(FUZZ_BUILD_DIR)/corpus/scenario/
+	cp assets/panda/panda.urdf tests/data/*.urdf tests/data/urdf/bad/*.urdf $(FUZZ_BUILD_DIR)/corpus/urdf/
+	$(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/scenario- \
+	  $(FUZZ_BUILD_DIR)/corpus/scenario
+	$(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_urdf -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/urdf- \
+	  $(FUZZ_BUILD_DIR)/corpus/urdf
+
 # Google Benchmark suite (tests/bench), Release, five repetitions of each benchmark (their
 # median is what README "Performance" quotes), results in $(BUILD_DIR)/bench.json.
 bench: deps
@@ -65,4 +97,4 @@ format-check:
 	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_BUILD_DIR) $(FUZZ_BUILD_DIR)
