@@ -138,6 +138,11 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
                " faces are points or lines");
   }
   if (mesh.triangles.empty()) throw fail("the file holds no triangles");
+  if (static_cast<long>(mesh.triangles.size()) > options.max_triangles) {
+    throw fail("it has " + std::to_string(mesh.triangles.size()) +
+               " triangles, more than the limit of " + std::to_string(options.max_triangles) +
+               ": simplify it (a collision mesh needs hundreds)");
+  }
   for (const Eigen::Vector3d& v : mesh.vertices) {
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }

@@ -33,9 +33,13 @@ struct TriangleMesh {
 
 struct MeshLoadOptions {
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< applied per axis to every vertex
-  /// Larger files are refused before parsing (bytes): 32 MiB holds a binary STL of 670 000
-  /// triangles, far more than a collision mesh needs, and loads in about a second.
-  std::uintmax_t max_file_bytes = 32ull << 20;
+  /// Larger files are refused before parsing (bytes): 16 MiB holds a binary STL of 335 000
+  /// triangles, far more than max_triangles, and parses in about a second.
+  std::uintmax_t max_file_bytes = 16ull << 20;
+  /// Meshes with more triangles are refused (simplify them first): the convexity test and the
+  /// convex decomposition grow faster than linearly with the count, and a collision mesh needs
+  /// hundreds, not hundreds of thousands (the shipped ones have under 600).
+  int max_triangles = 20000;
 };
 
 /// Loads every mesh of a file assimp reads (OBJ, STL, DAE, PLY, ...), with node transforms

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -227,6 +228,22 @@ TEST_F(HostileInput, GeneratedHostileUrdfsAndMeshesFailCleanly) {
   fs::resize_file(huge_mesh, 200ull << 20);
   expect_scenario_fails(scenario_with_mesh(huge_mesh.string()), huge_mesh.string(),
                         "more than the limit");
+
+  // A valid mesh with more triangles than the limit (a fan of 30 000 around an apex); before the
+  // limit, the convexity test alone took about a minute at 100 000.
+  {
+    std::string fan = "v 0 0 1\n";
+    const int count = 30000;
+    for (int i = 0; i < count; ++i) {
+      const double angle = 2 * M_PI * i / count;
+      fan += "v " + std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) +
+             " 0\n";
+    }
+    for (int i = 0; i < count; ++i)
+      fan += "f 1 " + std::to_string(2 + i) + " " + std::to_string(2 + (i + 1) % count) + "\n";
+    const fs::path many = write("many_triangles.obj", fan);
+    expect_scenario_fails(scenario_with_mesh(many.string()), many.string(), "triangles, more than");
+  }
 
   // XML nested 100 000 elements deep.
   std::string deep = "<?xml version=\"1.0\"?><robot name=\"r\">";
