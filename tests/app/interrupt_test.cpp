@@ -73,7 +73,7 @@ TEST_F(Interrupt, SigintStopsARunWithoutWritingIt) {
   const fs::path out = dir_ / "out";
   const ProcessResult r =
       run_process(NSQ_BINARY, {"run", scenario("long", 600).string(), "--out", out.string()}, 60,
-                  signal_when(SIGINT, [](const std::string&, double s) { return s > 0.5; }));
+                  signal_when(SIGINT, [](const std::string&, double s) { return s > 1.0; }));
   EXPECT_TRUE(r.exited) << "ended by signal " << r.signal << "\n" << r.output;
   EXPECT_EQ(r.status, 130) << r.output;
   EXPECT_NE(r.output.find("SIGINT"), std::string::npos) << r.output;
@@ -87,7 +87,7 @@ TEST_F(Interrupt, SigtermStopsACompareWithStatus143) {
   const fs::path out = dir_ / "out";
   const ProcessResult r =
       run_process(NSQ_BINARY, {"compare", scenario("long", 600).string(), "--out", out.string()},
-                  60, signal_when(SIGTERM, [](const std::string&, double s) { return s > 0.5; }));
+                  60, signal_when(SIGTERM, [](const std::string&, double s) { return s > 1.0; }));
   EXPECT_TRUE(r.exited) << "ended by signal " << r.signal << "\n" << r.output;
   EXPECT_EQ(r.status, 143) << r.output;
   EXPECT_FALSE(fs::exists(out / "comparison.json"));
