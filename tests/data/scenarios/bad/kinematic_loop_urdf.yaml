@@ -1,0 +1,3 @@
+# expect: kinematic loop
+robot:
+  urdf: ../../urdf/bad/kinematic_loop.urdf

@@ -1,0 +1,3 @@
+# expect: simulation.duration: expected a finite number, got '.nan'
+simulation:
+  duration: .nan

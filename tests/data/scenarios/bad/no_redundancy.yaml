@@ -1,0 +1,3 @@
+# expect: no redundancy for the 6-D primary task
+robot:
+  urdf: ../../urdf/bad/no_redundancy.urdf

@@ -1,0 +1,3 @@
+# expect: not a regular file
+obstacles:
+  - mesh: ../../mesh/bad

@@ -1,0 +1,3 @@
+# expect: cannot be read as a mesh
+robot:
+  urdf: ../../urdf/bad/garbage_mesh.urdf

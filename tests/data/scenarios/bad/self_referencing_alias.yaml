@@ -1,0 +1,3 @@
+# expect: nested deeper than 32 levels
+robot: &robot
+  q0: *robot

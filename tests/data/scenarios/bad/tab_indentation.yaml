@@ -1,0 +1,3 @@
+# expect: invalid YAML
+simulation:
+	dt: 0.001

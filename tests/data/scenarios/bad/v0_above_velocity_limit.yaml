@@ -1,0 +1,3 @@
+# expect: exceeds its velocity limit
+robot:
+  v0: [0, 0, 0, 9, 0, 0, 0]
