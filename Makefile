@@ -57,9 +57,10 @@ test-scenario: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -L scenario
 
 # Every unit and scenario test built with AddressSanitizer and UndefinedBehaviorSanitizer
-# (g++, Release, its own build folder). A finding aborts the test that made it.
+# (g++, -O1, its own build folder). A finding aborts the test that made it.
 test-sanitize: deps
-	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DNSQ_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DNSQ_SANITIZE=ON \
+	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS) -L 'unit|scenario'
