@@ -236,8 +236,8 @@ TEST_F(HostileInput, GeneratedHostileUrdfsAndMeshesFailCleanly) {
     const int count = 30000;
     for (int i = 0; i < count; ++i) {
       const double angle = 2 * M_PI * i / count;
-      fan += "v " + std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) +
-             " 0\n";
+      fan +=
+          "v " + std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) + " 0\n";
     }
     for (int i = 0; i < count; ++i)
       fan += "f 1 " + std::to_string(2 + i) + " " + std::to_string(2 + (i + 1) % count) + "\n";
