@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Under the sanitizers the test code itself (gtest and Eigen glue around calls into the
+# libraries, which keep their optimisation) is compiled without optimisation: instrumented
+# optimised builds of the test files took minutes each on a two-core machine.
+if(NSQ_SANITIZE)
+  add_compile_options(-O0)
+endif()
+
 # nsq_add_unit_test(NAME SOURCE... LIBS lib...): one gtest executable, every case a ctest test
 # labelled `unit`. Tests find the repository's files through NSQ_SOURCE_DIR.
 function(nsq_add_unit_test name)
