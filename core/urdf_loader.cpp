@@ -374,6 +374,18 @@ Model load_urdf_string(const std::string& xml, const std::string& source,
     throw ModelError(source + ": not a valid URDF" +
                      (handler.messages.empty() ? "" : " (" + handler.messages + ")"));
   }
+  // A closed chain in the file becomes a cycle of shared_ptrs in urdfdom's links that would
+  // never be freed (LeakSanitizer found it): cut the child lists whatever the outcome.
+  struct CutChildLinks {
+    urdf::ModelInterface& model;
+    ~CutChildLinks() {
+      for (auto& entry : model.links_) {
+        if (!entry.second) continue;
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+    }
+  } cut{*urdf};
   return Builder(source, base_dir, options).build(*urdf);
 }
 
