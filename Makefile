@@ -63,7 +63,7 @@ test-sanitize: deps
 	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS) -L 'unit|scenario'
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS) -L 'unit|scenario'
 
 # libFuzzer (clang) on the scenario reader and the URDF loader, FUZZ_SECONDS each, seeded from
 # scenarios/, tests/data/ and assets/; the corpora grow in $(FUZZ_BUILD_DIR)/corpus/ and
@@ -76,10 +76,12 @@ fuzz: deps
 	cp scenarios/*/*.yaml tests/data/scenarios/*.yaml tests/data/scenarios/bad/*.yaml \
 	  $(FUZZ_BUILD_DIR)/corpus/scenario/
 	cp assets/panda/panda.urdf tests/data/*.urdf tests/data/urdf/bad/*.urdf $(FUZZ_BUILD_DIR)/corpus/urdf/
-	$(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  $(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
 	  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/scenario- \
 	  $(FUZZ_BUILD_DIR)/corpus/scenario
-	$(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_urdf -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  $(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_urdf -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
 	  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/urdf- \
 	  $(FUZZ_BUILD_DIR)/corpus/urdf
 
