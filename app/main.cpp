@@ -9,6 +9,7 @@
 #include "app/batch_cli.hpp"
 #include "app/inspect.hpp"
 #include "app/plot.hpp"
+#include "app/interrupt.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "collision/mesh.hpp"
@@ -159,6 +160,7 @@ int main(int argc, char** argv) {
     return cli.exit(error) == 0 ? 0 : 2;
   }
 
+  nsq::app::install_interrupt_handlers();
   try {
     if (const std::optional<int> status = batch_commands.run()) return *status;
     if (*inspect_cmd) {
@@ -207,6 +209,10 @@ int main(int argc, char** argv) {
       }
       std::cout << "\n";
     }
+  } catch (const nsq::app::Interrupted& error) {
+    std::cerr << "nsq: " << error.what()
+              << ": stopped; an unfinished run writes nothing (no partial files)\n";
+    return error.exit_status();
   } catch (const nsq::app::ScenarioError& error) {
     std::cerr << "nsq: " << error.what() << "\n";
     return 2;

@@ -17,8 +17,11 @@ nsq_add_unit_test(app_inspect_distances_test SOURCES inspect_distances_test.cpp
   LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_inspect_distances_test nsq)
 # Wraps malloc to count every allocation of a closed-loop tick: keep it alone in its binary.
-nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp
-  LIBS nsq::app nsq_allocation_counter)
+# Not under the sanitizers, which own the allocator the counter wraps.
+if(NOT NSQ_SANITIZE)
+  nsq_add_unit_test(app_tick_allocation_test SOURCES tick_allocation_test.cpp
+    LIBS nsq::app nsq_allocation_counter)
+endif()
 
 # Batches, sweeps and expectations.
 nsq_add_unit_test(app_summary_table_test SOURCES summary_table_test.cpp LIBS nsq::app)
@@ -45,3 +48,10 @@ target_link_libraries(app_paper_test PRIVATE nsq::app nsq_test_support GTest::gt
 target_compile_options(app_paper_test PRIVATE ${NSQ_WARNINGS})
 add_dependencies(app_paper_test nsq)
 gtest_discover_tests(app_paper_test PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
+
+# Malformed scenario, URDF and mesh files through the real binary (tests/data/*/bad/).
+nsq_add_unit_test(app_hostile_input_test SOURCES hostile_input_test.cpp)
+add_dependencies(app_hostile_input_test nsq)
+# SIGINT and SIGTERM sent to running nsq processes.
+nsq_add_unit_test(app_interrupt_test SOURCES interrupt_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_interrupt_test nsq)

@@ -6,8 +6,12 @@ nsq_add_unit_test(core_nullspace_projector_test SOURCES nullspace_projector_test
 nsq_add_unit_test(core_null_space_quality_test SOURCES null_space_quality_test.cpp LIBS nsq::core)
 nsq_add_unit_test(core_singularity_test SOURCES singularity_test.cpp LIBS nsq::core)
 nsq_add_unit_test(core_projected_force_test SOURCES projected_force_test.cpp LIBS nsq::core)
-# Counts every malloc of the executable: keep it alone in its own binary.
-nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp
-  LIBS nsq::core nsq_allocation_counter)
+# Counts every malloc of the executable: keep it alone in its own binary. Not under the
+# sanitizers, which own the allocator the counter wraps.
+if(NOT NSQ_SANITIZE)
+  nsq_add_unit_test(core_no_allocation_test SOURCES no_allocation_test.cpp
+    LIBS nsq::core nsq_allocation_counter)
+endif()
 nsq_add_unit_test(core_avoidance_controller_test SOURCES avoidance_controller_test.cpp LIBS nsq::core)
-nsq_add_unit_test(core_response_metrics_test SOURCES response_metrics_test.cpp LIBS nsq::core)
+nsq_add_unit_test(core_numerical_edge_test SOURCES numerical_edge_test.cpp LIBS nsq::core)
+nsq_add_unit_test(core_property_test SOURCES property_test.cpp LIBS nsq::core)
