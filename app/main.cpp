@@ -8,8 +8,8 @@
 
 #include "app/batch_cli.hpp"
 #include "app/inspect.hpp"
-#include "app/plot.hpp"
 #include "app/interrupt.hpp"
+#include "app/plot.hpp"
 #include "app/run.hpp"
 #include "app/scenario.hpp"
 #include "collision/mesh.hpp"
