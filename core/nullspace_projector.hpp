@@ -65,8 +65,8 @@ struct NullSpaceProjector {
   /// (n − r_P)-row matrix Qᵀ N_Pᵀ M have the same singular values and right singular vectors,
   /// which is how null_space_quality decomposes J_Nᵀ (eq. 8) cheaply.
   JointMatrix range_basis;
-  /// Singular values of J_P, descending (min(m_P, n) of them); empty when the options turned
-  /// task_singular_values off and J_P had full row rank.
+  /// Singular values of J_P, descending (min(m_P, n) of them). With task_singular_values off
+  /// they are empty whenever the bound alone certified J_P's full row rank.
   TaskVector task_sigma;
   int task_dimension = 0;  ///< m_P, the rows of J_P
   int task_rank = 0;       ///< r_P, the numerical rank of J_P

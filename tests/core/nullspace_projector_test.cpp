@@ -184,8 +184,8 @@ TEST_F(PandaProjector, QrPathAgreesWithTheSvd) {
 
 TEST_F(PandaProjector, WithoutSingularValuesTheProjectorIsTheSame) {
   // task_singular_values = false certifies J_P's conditioning by ‖R‖_F ‖R⁻¹‖_F instead of
-  // its singular values: the same projector, and task_sigma empty exactly when J_P had full
-  // rank and the bound sufficed; near a singularity the same SVD as with them.
+  // its singular values: the same projector, task_sigma empty when that bound sufficed (then
+  // J_P is well conditioned), and near a singularity the same SVD as with them.
   ProjectorOptions without;
   without.task_singular_values = false;
   int certified = 0;
