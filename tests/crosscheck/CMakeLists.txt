@@ -12,11 +12,19 @@ set(NSQ_KDL_CROSSCHECK ${CMAKE_CURRENT_SOURCE_DIR}/kdl_crosscheck.py)
 set(NSQ_PANDA_URDF ${PROJECT_SOURCE_DIR}/assets/panda/panda.urdf)
 set(NSQ_ARM7_URDF ${PROJECT_SOURCE_DIR}/tests/data/arm7.urdf)
 
+# Each check runs nsq inspect once per configuration: under the sanitizers (NSQ_SANITIZE) the
+# instrumented binary loads the Panda many times slower, so it gets more time.
+if(NSQ_SANITIZE)
+  set(NSQ_KDL_TIMEOUT 900)
+else()
+  set(NSQ_KDL_TIMEOUT 60)
+endif()
+
 # nsq_kdl_test(NAME ARGS...): one cross-check run against the nsq built here.
 function(nsq_kdl_test name)
   add_test(NAME ${name}
            COMMAND ${NSQ_SYSTEM_PYTHON} ${NSQ_KDL_CROSSCHECK} ${ARGN} --nsq $<TARGET_FILE:nsq>)
-  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 60)
+  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT ${NSQ_KDL_TIMEOUT})
 endfunction()
 
 # Needs no nsq binary: the script's own linear algebra, KDL's conventions on hand cases, the
