@@ -388,8 +388,10 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
     std::snprintf(text, sizeof text, format, x);
     return std::string(text);
   };
-  const auto optional = [&](const std::optional<double>& x, const char* format) {
-    return x ? number(*x, format) : std::string("-");
+  // "-" for a metric that does not apply; `scale` converts units (1e3: m → mm).
+  const auto optional = [&](const std::optional<double>& x, const char* format,
+                            double scale = 1.0) {
+    return x ? number(scale * *x, format) : std::string("-");
   };
   const std::vector<Row> rows = {
       {"min clearance [mm]",
@@ -412,33 +414,19 @@ std::string comparison_table(const std::vector<RunSummary>& summaries) {
       {"rise time [s]", [&](const RunSummary& s) { return optional(s.rise_time_s, "%.4f"); }, true},
       {"settling time [s]",
        [&](const RunSummary& s) { return optional(s.settling_time_s, "%.4f"); }, true},
-      {"rms error [mm]",
-       [&](const RunSummary& s) {
-         return s.rms_error_m ? number(1e3 * *s.rms_error_m, "%.3f") : std::string("-");
-       },
+      {"rms error [mm]", [&](const RunSummary& s) { return optional(s.rms_error_m, "%.3f", 1e3); },
        true},
       {"task final error [mm]",
-       [&](const RunSummary& s) {
-         return s.task_final_error_m ? number(1e3 * *s.task_final_error_m, "%.3f")
-                                     : std::string("-");
-       },
-       true},
+       [&](const RunSummary& s) { return optional(s.task_final_error_m, "%.3f", 1e3); }, true},
       {"task Q initial",
        [&](const RunSummary& s) { return optional(s.task_quality_initial, "%.5f"); }, true},
       {"task Q min", [&](const RunSummary& s) { return optional(s.task_quality_min, "%.5f"); },
        true},
       {"task w initial [1e-3]",
-       [&](const RunSummary& s) {
-         return s.task_manipulability_initial ? number(1e3 * *s.task_manipulability_initial, "%.4f")
-                                              : std::string("-");
-       },
+       [&](const RunSummary& s) { return optional(s.task_manipulability_initial, "%.4f", 1e3); },
        true},
       {"task w min [1e-3]",
-       [&](const RunSummary& s) {
-         return s.task_manipulability_min ? number(1e3 * *s.task_manipulability_min, "%.4f")
-                                          : std::string("-");
-       },
-       true},
+       [&](const RunSummary& s) { return optional(s.task_manipulability_min, "%.4f", 1e3); }, true},
       {"task angle axis/V [deg]",
        [&](const RunSummary& s) { return optional(s.task_start_angle_deg, "%.1f"); }, true},
       {"angle F/V at start [deg]",

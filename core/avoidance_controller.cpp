@@ -15,6 +15,22 @@ namespace {
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
+// The force a mode applies at a control point: none, the force as it is (unprojected, full),
+// or its re-directed version (projected, eq. 14).
+Eigen::Vector3d mode_force(AvoidanceMode mode, const Eigen::Vector3d& raw,
+                           const Eigen::Vector3d& redirected) {
+  switch (mode) {
+    case AvoidanceMode::kNone:
+      return Eigen::Vector3d::Zero();
+    case AvoidanceMode::kProjected:
+      return redirected;
+    case AvoidanceMode::kUnprojected:
+    case AvoidanceMode::kFull:
+      break;
+  }
+  return raw;
+}
+
 // Λ = (J A⁻¹ Jᵀ)⁻¹; directions whose eigenvalue of Λ⁻¹ is negligible (below `tolerance`
 // times the largest: a singular primary task) get no inertia rather than an unbounded one.
 Matrix6 task_inertia(const Matrix6& inverse, double tolerance) {
@@ -74,18 +90,7 @@ void track_target(const Model& model, const ControllerOptions& options, Controll
   out.principal_cosine =
       alignment.principal_cosines.size() > 0 ? alignment.principal_cosines[0] : 0.0;
 
-  switch (options.mode) {
-    case AvoidanceMode::kNone:
-      out.applied_force.setZero();
-      break;
-    case AvoidanceMode::kProjected:
-      out.applied_force = projected.force.head<3>() + damping;
-      break;
-    case AvoidanceMode::kUnprojected:
-    case AvoidanceMode::kFull:
-      out.applied_force = out.raw_force;
-      break;
-  }
+  out.applied_force = mode_force(options.mode, out.raw_force, projected.force.head<3>() + damping);
   data.tau_secondary.noalias() += data.j_s.transpose() * out.applied_force;
 }
 
@@ -204,18 +209,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     if (quality.rank > 0) out.direction = quality.directions.col(0);
     const ProjectedForce projected = projected_force(quality, out.raw_force, options.projection);
     out.angle = std::acos(std::clamp(projected.alignment, 0.0, 1.0));
-    switch (options.mode) {
-      case AvoidanceMode::kNone:
-        out.applied_force.setZero();
-        break;
-      case AvoidanceMode::kProjected:
-        out.applied_force = projected.force.head<3>();
-        break;
-      case AvoidanceMode::kUnprojected:
-      case AvoidanceMode::kFull:
-        out.applied_force = out.raw_force;
-        break;
-    }
+    out.applied_force = mode_force(options.mode, out.raw_force, projected.force.head<3>());
     data.tau_secondary.noalias() += data.j_s.transpose() * out.applied_force;
     data.active.push_back(out);
   }
