@@ -4,13 +4,19 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "app/files/yaml_reader.hpp"
 #include "app/report/json_util.hpp"
+#include "collision/convex_hull.hpp"
 #include "collision/mesh.hpp"
+#include "collision/scene.hpp"
 #include "core/kinematics.hpp"
 
 namespace nsq::app {
@@ -264,7 +270,8 @@ SweepRange read_range(MapReader& r, const YAML::Node& node, SweepParameter p, co
   return range;
 }
 
-// approach (optional): target, distance, travel, start, azimuth_deg, elevation_deg, speed.
+// approach (optional): target, distance, travel, start, azimuth_deg, elevation_deg, speed,
+// clearance.
 std::optional<SweepApproach> read_approach(MapReader& top, const Scenario& base,
                                            const std::string& base_file) {
   const YAML::Node approach = top.take("approach");
@@ -295,6 +302,8 @@ std::optional<SweepApproach> read_approach(MapReader& top, const Scenario& base,
       "elevation_deg", ap.elevation_deg, [](double x) { return x >= -90 && x <= 90; },
       "an elevation in [-90, 90] (deg)");
   ap.speed = a.number("speed", ap.speed, positive, "a speed > 0 (m/s)");
+  ap.clearance = a.number(
+      "clearance", 0.0, [](double x) { return x >= 0 && x <= 1; }, "a distance in [0, 1] (m)");
   a.finish();
   return ap;
 }
@@ -374,6 +383,7 @@ void read_parameters(MapReader& top, Sweep& sweep, const std::string& base_file,
 // What a sweep point changes of the obstacle.
 struct ObstacleChange {
   std::optional<SweepApproach> approach;
+  StartClearanceScenes* clearance_scenes = nullptr;
   std::optional<double> speed, size;
   std::optional<Eigen::Vector3d> offset;
   std::optional<std::string> mesh;
@@ -384,6 +394,7 @@ struct ObstacleChange {
 ObstacleChange apply_point(const Sweep& sweep, const std::vector<SweepValue>& point, Scenario& s) {
   ObstacleChange change;
   change.approach = sweep.approach;
+  change.clearance_scenes = sweep.clearance_scenes.get();
   for (size_t k = 0; k < sweep.ranges.size(); ++k) {
     const SweepValue& v = point[k];
     switch (sweep.ranges[k].parameter) {
@@ -423,6 +434,83 @@ ObstacleChange apply_point(const Sweep& sweep, const std::vector<SweepValue>& po
   return change;
 }
 
+}  // namespace
+
+class StartClearanceScenes {
+ public:
+  /// The scene of the arm and obstacle `o`'s convex hull (never farther than the mesh).
+  std::shared_ptr<const collision::Scene> scene(const core::Model& model, const ObstacleSpec& o) {
+    std::ostringstream key;
+    key << o.mesh_path << ' ' << o.scale.transpose();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::shared_ptr<const collision::Scene>& scene = scenes_[key.str()];
+    if (!scene) scene = std::make_shared<const collision::Scene>(model, std::vector{hull(o.mesh)});
+    return scene;
+  }
+
+ private:
+  static collision::Shape hull(const collision::TriangleMesh& mesh) {
+    const collision::ConvexHull hull = collision::convex_hull(mesh.vertices);
+    collision::TriangleMesh convex;
+    convex.source = mesh.source + " (convex hull)";
+    convex.vertices = hull.vertices;
+    convex.triangles = hull.triangles;
+    return collision::Shape::from_mesh(std::move(convex));
+  }
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const collision::Scene>> scenes_;
+};
+
+namespace {
+
+// m: the smallest distance from obstacle `o` (its hull) at `position` to any link of the arm at
+// the variant's q0.
+class StartClearance {
+ public:
+  StartClearance(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o)
+      : scene_(scenes.scene(s.model, o)), data_(*scene_), pose_(o.pose) {
+    core::Data kinematics(s.model);
+    core::forward_kinematics(s.model, kinematics, s.robot.q0);
+    for (int l = 0; l < static_cast<int>(s.model.links.size()); ++l)
+      links_.push_back(core::link_pose(s.model, kinematics, l));
+  }
+  double at(const Eigen::Vector3d& position) {
+    pose_.translation() = position;
+    collision::QueryOptions options;
+    options.cutoff = std::numeric_limits<double>::infinity();
+    collision::compute_distances(*scene_, data_, links_, {pose_}, options);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const collision::LinkObstacleDistance& pair : data_.nearest)
+      nearest = std::min(nearest, pair.distance);
+    return nearest;
+  }
+
+ private:
+  std::shared_ptr<const collision::Scene> scene_;
+  collision::SceneData data_;
+  Eigen::Isometry3d pose_;
+  std::vector<Eigen::Isometry3d> links_;
+};
+
+// m: how much farther out along `direction` than `start` the obstacle must start to be at least
+// `clearance` from every link at q0 (0 when it already is), in steps of 5 mm.
+double start_offset(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o,
+                    const Eigen::Vector3d& start, const Eigen::Vector3d& direction,
+                    double clearance) {
+  StartClearance distance(s, scenes, o);
+  constexpr double kStep = 0.005, kMaxOffset = 2.0;
+  double offset = 0.0;
+  while (distance.at(start + offset * direction) < clearance) {
+    offset += kStep;
+    if (offset > kMaxOffset) {
+      throw std::runtime_error(
+          s.name + ": obstacle '" + o.name + "' comes within " + std::to_string(clearance) +
+          " m of the arm along the whole approach line (2 m beyond its start)");
+    }
+  }
+  return offset;
+}
+
 // The obstacle's mesh and motion after `change`: an approach replaces the motion by a straight
 // line towards its target; otherwise an offset shifts the path and a speed rescales it.
 void change_obstacle(const ObstacleChange& change, const Scenario& s, ObstacleSpec& o) {
@@ -445,11 +533,16 @@ void change_obstacle(const ObstacleChange& change, const Scenario& s, ObstacleSp
     }
     o.pose.translation() =
         target + change.offset.value_or(Eigen::Vector3d::Zero()) + approach->distance * d;
+    const double extra = approach->clearance > 0
+                             ? start_offset(s, *change.clearance_scenes, o, o.pose.translation(), d,
+                                            approach->clearance)
+                             : 0.0;
+    o.pose.translation() += extra * d;
     o.motion = ObstacleMotion{};
     o.motion.kind = MotionKind::kLinear;
     o.motion.velocity = -v * d;
     o.motion.start_time = approach->start;
-    o.motion.stop_time = approach->start + approach->travel / v;
+    o.motion.stop_time = approach->start + (approach->travel + extra) / v;
     return;
   }
   if (change.offset) {
@@ -536,6 +629,7 @@ Sweep load_sweep(const fs::path& path) {
     sweep.priority = core::parse_priority(top.choice("priority", "strict", {"strict", "safety"}));
   }
   sweep.approach = read_approach(top, base, base_file);
+  sweep.clearance_scenes = std::make_shared<StartClearanceScenes>();
   read_sample(top, sweep);
   read_parameters(top, sweep, base_file, base_dir);
   top.finish();

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,7 +63,15 @@ struct SweepApproach {
   double azimuth_deg = 0.0;    ///< about z from +x towards +y: the side it comes from
   double elevation_deg = 0.0;  ///< above the xy plane
   double speed = 0.05;         ///< m/s
+  /// m: where the obstacle would start nearer than this to any link at the variant's q0, its
+  /// start moves out along the approach line (and its travel grows alike, so that it ends
+  /// where it would have); 0: off.
+  double clearance = 0.0;
 };
+
+/// The arm-and-one-obstacle scenes `approach.clearance` measures with, one per obstacle mesh,
+/// built once per sweep and shared by its variants (thread-safe).
+class StartClearanceScenes;
 
 struct Sweep {
   std::string file;  ///< the sweep file as given
@@ -79,6 +88,7 @@ struct Sweep {
   int count = 0;                   ///< random: how many variants
   std::uint64_t seed = 0;          ///< random: std::mt19937_64's seed
   std::vector<SweepRange> ranges;  ///< in SweepParameter order
+  std::shared_ptr<StartClearanceScenes> clearance_scenes;  ///< set by load_sweep
 };
 
 /// Reads and validates a sweep file and its base scenario; every listed value (and both ends

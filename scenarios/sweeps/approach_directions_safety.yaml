@@ -25,6 +25,7 @@ approach:
   distance: 0.40
   travel: 0.32
   start: 0.5
+  clearance: 0.16      # m: starts beyond rho0 of every link (moved out along its line if need be)
 sample: {type: grid}
 parameters:
   azimuth_deg: {from: 0, to: 330, count: 12}   # 0: from the front (+x), 90: from the left (+y)

@@ -20,6 +20,7 @@ approach:
   distance: 0.31
   travel: 0.23
   start: 0.5
+  clearance: 0.16      # m: starts beyond rho0 of every link (moved out along its line if need be)
 sample: {type: random, count: 200, seed: 20261215}
 parameters:
   azimuth_deg: {from: -180, to: 180}
