@@ -145,8 +145,9 @@ ControllerData::ControllerData(const Model& model)
   tau_previous = Eigen::VectorXd::Zero(n);
   tau_avoidance_previous = Eigen::VectorXd::Zero(n);
   j_n = Eigen::RowVectorXd::Zero(n);
-  for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
-                             &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
+  for (Eigen::VectorXd* v :
+       {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake, &tau_task_own,
+        &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
 }
@@ -363,11 +364,11 @@ void brake_in_null_space(const Model& model, const ControllerOptions& options, C
 }
 
 // The largest s ∈ [0, 1] for τ = tau_base + s·tau_step that keeps every joint's acceleration
-// bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them; 0 when
-// even then s = 0 breaks one (counted).
-double kinematic_scale(const Model& model, const ControllerOptions& options, ControllerData& data,
-                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
-                       const Eigen::MatrixXd& a) {
+// bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them (adding the
+// braking torque to tau_base); −1 when even then s = 0 breaks one.
+double scale_at_base(const Model& model, const ControllerOptions& options, ControllerData& data,
+                     const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+                     const Eigen::MatrixXd& a) {
   data.accel_base = data.tau_base - h_plus_g;
   data.llt.solveInPlace(data.accel_base);
   brake_in_null_space(model, options, data, v, a);
@@ -379,11 +380,37 @@ double kinematic_scale(const Model& model, const ControllerOptions& options, Con
     narrow(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i] - slack,
            data.accel_bound_hi[i] + slack, lo, hi);
   }
-  if (lo > hi) {
-    ++data.infeasible_ticks;
-    return 0.0;
+  return lo > hi ? -1.0 : hi;
+}
+
+// tau_task and tau_base with the task's own torque (not h + g) scaled by `share`.
+void scale_task(ControllerData& data, const Eigen::VectorXd& h_plus_g, double share) {
+  data.tau_task = h_plus_g + share * data.tau_task_own;
+  data.tau_base = data.tau_task + data.tau_damping;
+}
+
+// s of scale_at_base; where no s keeps the bounds (counted) it is 0, except under safety
+// priority with a pair activated: there the task, ranked below avoidance and the limits, yields
+// its own torque by the largest share t ∈ [0, 1] (bisection) that makes the bounds keepable, and
+// s is then the largest for that t.
+double kinematic_scale(const Model& model, const ControllerOptions& options, ControllerData& data,
+                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+                       const Eigen::MatrixXd& a) {
+  data.task_scale = 1.0;
+  const double s = scale_at_base(model, options, data, v, h_plus_g, a);
+  if (s >= 0.0) return s;
+  ++data.infeasible_ticks;
+  if (options.priority.priority != Priority::kSafety || !(data.activation > 0.0)) return 0.0;
+  data.tau_task_own = data.tau_task - h_plus_g;
+  double kept = 0.0, broken = 1.0;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const double share = 0.5 * (kept + broken);
+    scale_task(data, h_plus_g, share);
+    (scale_at_base(model, options, data, v, h_plus_g, a) >= 0.0 ? kept : broken) = share;
   }
-  return hi;
+  data.task_scale = kept;
+  scale_task(data, h_plus_g, kept);
+  return std::max(0.0, scale_at_base(model, options, data, v, h_plus_g, a));
 }
 
 // The largest r ∈ [0, 1] for τ = tau_base + r·tau_step within the torque limits and the torque
