@@ -34,11 +34,11 @@
 // the projector and the task torque's share that pushes the link towards the obstacle is
 // removed (a unilateral 1-D priority inversion), so that avoidance takes precedence, and the
 // task is handed back as λ falls. Ranked below avoidance, the task also yields to the joint
-// bounds there: where no avoidance scale keeps them (the task's own torque alone breaks one the
-// null space cannot brake), the task's own torque is scaled down to the largest share that lets
-// them be kept (DESIGN.md §10); under `strict` the task is never scaled. The activation-weighted
-// blend follows Dietrich, Wimböck, Albu-Schäffer & Hirzinger, "Integration of reactive,
-// torque-based self-collision avoidance into a task hierarchy", IEEE T-RO 28(6), 2012.
+// bounds there: where no avoidance scale keeps them (the base command alone breaks one the null
+// space cannot brake), each such joint is braked to its bound directly in the joint space
+// (DESIGN.md §10), which the end effector feels; under `strict` braking stays in the null space.
+// The activation-weighted blend follows Dietrich, Wimböck, Albu-Schäffer & Hirzinger, "Integration
+// of reactive, torque-based self-collision avoidance into a task hierarchy", IEEE T-RO 28(6), 2012.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -180,9 +180,9 @@ struct ControllerData {
   /// torque limits and rate allowed (1: all of it).
   double rate_scale = 1.0;
   double activation = 0.0;  ///< the largest λ over the active pairs (safety priority)
-  /// Safety priority: the share of the task's own torque the joint bounds left it in the last
-  /// tick (1: all; below 1 only where no avoidance scale kept the bounds).
-  double task_scale = 1.0;
+  /// Safety priority: the last tick braked in the joint space (the null space could not keep
+  /// the joint bounds), which the end effector feels.
+  bool joint_space_braking = false;
   bool rate_limited = false;  ///< the last tick's torque was clipped to the torque rate
   long infeasible_ticks = 0;  ///< ticks where no scale kept every joint bound (counted)
   /// Numerical warnings, counted over the run (MuJoCo-style), not printed per tick.
@@ -201,8 +201,7 @@ struct ControllerData {
   Eigen::MatrixXd j_p, j_s;
   Eigen::RowVectorXd j_n;  ///< nᵀ J_S of the critical pair (safety priority)
   Eigen::VectorXd tau_task, tau_damping, tau_direct, tau_base, tau_step, accel_base, accel_step;
-  Eigen::VectorXd tau_brake;     ///< the null-space braking torque of the last tick (saturation)
-  Eigen::VectorXd tau_task_own;  ///< scratch: the task torque without h + g
+  Eigen::VectorXd tau_brake;  ///< the null-space braking torque of the last tick (saturation)
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
   Eigen::VectorXd tau_null, tau_secondary, v_task;

@@ -106,6 +106,49 @@ TEST_F(SweepFile, ApproachPlacesTheObstacleOnTheGivenSide) {
   EXPECT_TRUE(v.expect.empty());
 }
 
+// approach.clearance: a start nearer the arm than the clearance moves out along the approach
+// line, the travel grows alike (the end point stays); one already clear is left alone.
+TEST_F(SweepFile, ClearanceMovesAStartNearTheArmOutAlongItsLine) {
+  const auto variant = [&](const std::string& clearance, const std::string& distance = "0.05") {
+    const Sweep sweep = load(R"(name: clear
+scenario: base.yaml
+approach: {target: [-0.1026, -0.1292, 0.6148], distance: )" +
+                             distance + R"(, travel: 0.04, start: 0.5)" + clearance + R"(}
+parameters:
+  azimuth_deg: [90]
+  speed: [0.1]
+)");
+    return sweep_variant(sweep, sweep_points(sweep)[0], 0).obstacles[0];
+  };
+  const auto end_point = [](const ObstacleSpec& o) {
+    return Eigen::Vector3d(o.pose.translation() +
+                           (o.motion.stop_time - o.motion.start_time) * o.motion.velocity);
+  };
+  const ObstacleSpec off = variant("");
+  const ObstacleSpec already = variant(", clearance: 0.01", "0.3");
+  const ObstacleSpec clear = variant(", clearance: 0.16");
+  const ObstacleSpec farther = variant(", clearance: 0.25");
+  const Eigen::Vector3d start(-0.1026, -0.1292 + 0.05, 0.6148);  // azimuth 90: from +y
+  EXPECT_TRUE(test::CompareMatrices(off.pose.translation(), start, 1e-12));
+  EXPECT_TRUE(test::CompareMatrices(already.pose.translation(),
+                                    variant("", "0.3").pose.translation(), 0.0));
+  EXPECT_EQ(already.motion.stop_time, variant("", "0.3").motion.stop_time);
+  const double moved = clear.pose.translation().y() - start.y();
+  EXPECT_GT(moved, 0.05);
+  EXPECT_GT(farther.pose.translation().y() - start.y(), moved + 0.05);
+  EXPECT_NEAR(std::fmod(moved / 0.005 + 0.5, 1.0), 0.5, 1e-6);  // in 5 mm steps
+  EXPECT_DOUBLE_EQ(clear.pose.translation().x(), start.x());    // along the line
+  EXPECT_DOUBLE_EQ(clear.pose.translation().z(), start.z());
+  for (const ObstacleSpec* o : {&clear, &farther})
+    EXPECT_TRUE(test::CompareMatrices(end_point(*o), end_point(off), 1e-12));
+  EXPECT_NE(error_of(R"(scenario: base.yaml
+approach: {target: [0, 0, 0.5], distance: 0.3, clearance: -1}
+parameters: {azimuth_deg: [0]}
+)")
+                .find("approach.clearance"),
+            std::string::npos);
+}
+
 const char* kRandom = R"(scenario: base.yaml
 modes: [projected, unprojected]
 sample: {type: random, count: 50, seed: SEED}
