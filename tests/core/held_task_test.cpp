@@ -254,13 +254,12 @@ TEST_F(HeldTask, SafetyTaskYieldsToTheJointBounds) {
   compute_control(model, ee, options, data, q, v, {pair});
   EXPECT_EQ(data.infeasible_ticks, 1);
   EXPECT_TRUE(exceeds(accelerations()));  // strict: the task is kept whole
-  EXPECT_EQ(data.task_scale, 1.0);
+  EXPECT_FALSE(data.joint_space_braking);
 
   options.priority.priority = Priority::kSafety;
   compute_control(model, ee, options, data, q, v, {pair});
   EXPECT_EQ(data.infeasible_ticks, 2);
-  EXPECT_LT(data.task_scale, 1.0);
-  EXPECT_GT(data.task_scale, 0.0);
+  EXPECT_TRUE(data.joint_space_braking);
   EXPECT_FALSE(exceeds(accelerations())) << accelerations().transpose();
 }
 
