@@ -64,6 +64,9 @@ SceneData::SceneData(const Scene& scene)
       nearest(static_cast<size_t>(scene.link_count())),
       link_boxes(static_cast<size_t>(scene.link_count())),
       obstacle_boxes(static_cast<size_t>(scene.obstacle_count())) {
+  evaluated.reserve(pairs.size());
+  near_obstacles.reserve(obstacle_boxes.size());
+  candidates.reserve(obstacle_boxes.size());
   for (int slot = 0; slot < scene.link_count(); ++slot) {
     nearest[slot].link = scene.link(slot);
     for (int o = 0; o < scene.obstacle_count(); ++o) {
@@ -73,6 +76,105 @@ SceneData::SceneData(const Scene& scene)
     }
   }
 }
+
+// The steps of compute_distances, with access to the scene's link geometry.
+struct SceneQuery {
+  using Poses = std::vector<Eigen::Isometry3d>;
+
+  // Forgets the pairs the last query evaluated (the others were left unevaluated) and the
+  // links' nearest obstacles.
+  static void reset(SceneData& data) {
+    for (int index : data.evaluated) {
+      LinkObstacleDistance& pair = data.pairs[index];
+      pair.computed = false;
+      pair.degenerate = false;
+      pair.distance = std::numeric_limits<double>::infinity();
+    }
+    data.evaluated.clear();
+    for (LinkObstacleDistance& nearest : data.nearest) {
+      nearest.obstacle = -1;
+      nearest.computed = false;
+      nearest.distance = std::numeric_limits<double>::infinity();
+      nearest.degenerate = false;
+    }
+  }
+
+  // World boxes of every link and obstacle, and the obstacles whose box is within `cutoff` of
+  // the box around all links. That box contains every link's box, so its gap to an obstacle's
+  // box is at most the gap of any link's box (exactly so in floating point: the bounds are
+  // mins and maxes of the same numbers, and the gap is monotone in them).
+  static void broadphase(const Scene& scene, SceneData& data, const Poses& link_poses_W,
+                         const Poses& obstacle_poses_W, double cutoff) {
+    Eigen::AlignedBox3d arm;
+    for (int slot = 0; slot < scene.link_count(); ++slot) {
+      const Scene::LinkGeometry& link = scene.links_[slot];
+      data.link_boxes[slot] = world_box(link.bounds, link_poses_W[link.link]);
+      arm.extend(data.link_boxes[slot]);
+    }
+    data.near_obstacles.clear();
+    for (int o = 0; o < scene.obstacle_count(); ++o) {
+      data.obstacle_boxes[o] = world_box(scene.obstacles_[o].bounds(), obstacle_poses_W[o]);
+      if (!arm.isEmpty() && !(box_gap(arm, data.obstacle_boxes[o]) > cutoff))
+        data.near_obstacles.push_back(o);
+    }
+  }
+
+  // The narrow phase of one pair: the minimum over the link's elements, each later element
+  // only needing to beat the best so far. Records the pair as evaluated and offers it as the
+  // link's nearest (the lowest obstacle index on ties).
+  static void evaluate(const Scene& scene, SceneData& data, int slot, int o,
+                       const Poses& link_poses_W, const Poses& obstacle_poses_W, double cutoff,
+                       DistanceOptions narrow) {
+    const Scene::LinkGeometry& link = scene.links_[slot];
+    const Eigen::Isometry3d& X_WL = link_poses_W[link.link];
+    const int index = slot * scene.obstacle_count() + o;
+    LinkObstacleDistance& pair = data.pairs[index];
+    data.evaluated.push_back(index);
+    ++data.pairs_computed;
+    for (size_t e = 0; e < link.elements.size(); ++e) {
+      narrow.cutoff = pair.distance > 0 ? std::min(cutoff, pair.distance) : cutoff;
+      const SignedDistance d = signed_distance(link.elements[e], X_WL * link.origins[e],
+                                               scene.obstacles_[o], obstacle_poses_W[o], narrow);
+      if (d.status == SignedDistance::Status::kBeyondCutoff || !(d.distance < pair.distance))
+        continue;
+      pair.computed = true;
+      pair.distance = d.distance;
+      pair.p_link_W = d.p_A_W;
+      pair.p_obstacle_W = d.p_B_W;
+      pair.normal_W = d.nhat_BA_W;
+      pair.degenerate = d.status == SignedDistance::Status::kDegenerate;
+    }
+    if (pair.degenerate) ++data.degenerate_total;
+    LinkObstacleDistance& nearest = data.nearest[slot];
+    if (pair.computed &&
+        (pair.distance < nearest.distance ||
+         (pair.distance == nearest.distance && nearest.obstacle >= 0 && o < nearest.obstacle)))
+      nearest = pair;
+  }
+
+  // Every link's nearest obstacle beyond the cutoff: the pairs the cutoff skipped, nearest box
+  // first, until a box is farther than the nearest distance found (a box's gap is a lower
+  // bound of the pair's distance, so the pairs left are farther; a gap equal to it is still
+  // evaluated, for the tie rule).
+  static void nearest_beyond(const Scene& scene, SceneData& data, const Poses& link_poses_W,
+                             const Poses& obstacle_poses_W, double cutoff,
+                             const DistanceOptions& narrow) {
+    const double unbounded = std::numeric_limits<double>::infinity();
+    for (int slot = 0; slot < scene.link_count(); ++slot) {
+      data.candidates.clear();
+      for (int o = 0; o < scene.obstacle_count(); ++o) {
+        const double gap = box_gap(data.link_boxes[slot], data.obstacle_boxes[o]);
+        if (gap > cutoff) data.candidates.emplace_back(gap, o);  // the cutoff skipped it
+      }
+      std::sort(data.candidates.begin(), data.candidates.end());
+      for (const auto& [gap, o] : data.candidates) {
+        if (gap > data.nearest[slot].distance) break;
+        evaluate(scene, data, slot, o, link_poses_W, obstacle_poses_W, unbounded, narrow);
+      }
+    }
+    std::sort(data.evaluated.begin(), data.evaluated.end());
+  }
+};
 
 void compute_distances(const Scene& scene, SceneData& data,
                        const std::vector<Eigen::Isometry3d>& link_poses_W,
@@ -88,54 +190,26 @@ void compute_distances(const Scene& scene, SceneData& data,
         std::to_string(link_poses_W.size()) + " and " + std::to_string(obstacle_poses_W.size()) +
         " (or SceneData built for another Scene)");
   }
+  SceneQuery::reset(data);
   data.pairs_computed = 0;
-  data.pairs_culled = 0;
-  // Broadphase: world boxes of every link and obstacle.
+  SceneQuery::broadphase(scene, data, link_poses_W, obstacle_poses_W, options.cutoff);
+  // Pairs within the cutoff: slot by slot, obstacles in order, so `evaluated` increases. With
+  // nearest_per_link they are computed as an infinite cutoff computes them (the result does
+  // not depend on the order in which pairs are visited).
+  const double cutoff =
+      options.nearest_per_link ? std::numeric_limits<double>::infinity() : options.cutoff;
   for (int slot = 0; slot < links; ++slot) {
-    data.link_boxes[slot] =
-        world_box(scene.links_[slot].bounds, link_poses_W[scene.links_[slot].link]);
-  }
-  for (int o = 0; o < obstacles; ++o)
-    data.obstacle_boxes[o] = world_box(scene.obstacles_[o].bounds(), obstacle_poses_W[o]);
-
-  DistanceOptions narrow = options.distance;
-  for (int slot = 0; slot < links; ++slot) {
-    const Scene::LinkGeometry& link = scene.links_[slot];
-    const Eigen::Isometry3d& X_WL = link_poses_W[link.link];
-    LinkObstacleDistance& nearest = data.nearest[slot];
-    nearest.obstacle = -1;
-    nearest.computed = false;
-    nearest.distance = std::numeric_limits<double>::infinity();
-    nearest.degenerate = false;
-    for (int o = 0; o < obstacles; ++o) {
-      LinkObstacleDistance& pair = data.pairs[slot * obstacles + o];
-      pair.computed = false;
-      pair.degenerate = false;
-      pair.distance = std::numeric_limits<double>::infinity();
-      if (box_gap(data.link_boxes[slot], data.obstacle_boxes[o]) > options.cutoff) {
-        ++data.pairs_culled;
-        continue;
-      }
-      ++data.pairs_computed;
-      // The minimum over the link's elements; each later element only needs to beat it.
-      for (size_t e = 0; e < link.elements.size(); ++e) {
-        narrow.cutoff =
-            pair.distance > 0 ? std::min(options.cutoff, pair.distance) : options.cutoff;
-        const SignedDistance d = signed_distance(link.elements[e], X_WL * link.origins[e],
-                                                 scene.obstacles_[o], obstacle_poses_W[o], narrow);
-        if (d.status == SignedDistance::Status::kBeyondCutoff || !(d.distance < pair.distance))
-          continue;
-        pair.computed = true;
-        pair.distance = d.distance;
-        pair.p_link_W = d.p_A_W;
-        pair.p_obstacle_W = d.p_B_W;
-        pair.normal_W = d.nhat_BA_W;
-        pair.degenerate = d.status == SignedDistance::Status::kDegenerate;
-      }
-      if (pair.degenerate) ++data.degenerate_total;
-      if (pair.computed && pair.distance < nearest.distance) nearest = pair;
+    for (int o : data.near_obstacles) {
+      if (box_gap(data.link_boxes[slot], data.obstacle_boxes[o]) > options.cutoff) continue;
+      SceneQuery::evaluate(scene, data, slot, o, link_poses_W, obstacle_poses_W, cutoff,
+                           options.distance);
     }
   }
+  if (options.nearest_per_link) {
+    SceneQuery::nearest_beyond(scene, data, link_poses_W, obstacle_poses_W, options.cutoff,
+                               options.distance);
+  }
+  data.pairs_culled = links * obstacles - data.pairs_computed;
 }
 
 void check_link_meshes(const core::Model& model) {

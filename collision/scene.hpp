@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "collision/geometry.hpp"
@@ -63,8 +64,7 @@ class Scene {
   const Geometry& obstacle(int index) const { return obstacles_[index]; }
 
  private:
-  friend void compute_distances(const Scene&, SceneData&, const std::vector<Eigen::Isometry3d>&,
-                                const std::vector<Eigen::Isometry3d>&, const QueryOptions&);
+  friend struct SceneQuery;  // compute_distances' steps, in scene.cpp
   struct LinkGeometry {
     LinkGeometry() = default;
     LinkGeometry(LinkGeometry&&) noexcept = default;
@@ -83,6 +83,12 @@ struct QueryOptions {
   /// m: link–obstacle pairs whose bounding volumes are farther apart are skipped. Infinity
   /// computes every pair (as `nsq inspect` does).
   double cutoff = 0.5;
+  /// Also find every link's nearest obstacle at any distance (SceneData::nearest), as a logged
+  /// sample's clearance columns need. Pairs within the cutoff are computed as without it; a
+  /// pair beyond it is computed only when its bounding boxes do not prove it farther than the
+  /// link's nearest obstacle so far. A computed pair's result is the one an infinite cutoff
+  /// gives, bit for bit; a skipped pair is left as culled.
+  bool nearest_per_link = false;
   DistanceOptions distance;  ///< narrow-phase settings (its cutoff is set from the one above)
 };
 
@@ -91,23 +97,35 @@ struct SceneData {
   explicit SceneData(const Scene& scene);
 
   /// pairs[slot * obstacle_count + obstacle] for every link with geometry and every obstacle.
+  /// A pair the query did not evaluate has computed false and distance +inf.
   std::vector<LinkObstacleDistance> pairs;
+  /// Indices into `pairs` of the pairs the last query evaluated (passed to the narrow phase),
+  /// increasing: every computed pair is among them, so a reader need not scan all pairs.
+  std::vector<int> evaluated;
   /// nearest[slot]: the link's pair with the smallest distance (obstacle −1 when none within
-  /// the cutoff).
+  /// the cutoff); on ties the lowest obstacle index.
   std::vector<LinkObstacleDistance> nearest;
   int pairs_computed = 0;     ///< last query: pairs the broadphase passed to the narrow phase
   int pairs_culled = 0;       ///< last query: pairs the broadphase skipped
   long degenerate_total = 0;  ///< all queries: narrow-phase fallbacks (see degenerate)
   std::vector<Eigen::AlignedBox3d> link_boxes;      ///< scratch: world bounds per slot
   std::vector<Eigen::AlignedBox3d> obstacle_boxes;  ///< scratch: world bounds per obstacle
+  std::vector<int> near_obstacles;  ///< scratch: obstacles within the cutoff of the arm's box
+  /// scratch (QueryOptions::nearest_per_link): box gap and obstacle of one link's candidates
+  std::vector<std::pair<double, int>> candidates;
 };
 
 /// The scene query. `link_poses_W[l]` is the world pose of model link l (core::link_pose after
 /// forward kinematics), one per model link; `obstacle_poses_W[o]` the world pose of obstacle
 /// o's frame. A link–obstacle distance is the minimum over the link's collision elements and
 /// the obstacle's convex parts. Pairs whose world bounding boxes are farther apart than the
-/// cutoff are skipped (a brute-force AABB sweep, which for a few links and obstacles costs
-/// less than maintaining a dynamic tree). No allocation in steady state (see signed_distance).
+/// cutoff are skipped: first every obstacle whose box is farther than the cutoff from the box
+/// around all links (one test per obstacle, so an obstacle far from the arm costs that test
+/// alone), then per link and obstacle. The gap between two boxes is a lower bound of the
+/// distance between what they contain, so a skipped pair is farther than the cutoff. With
+/// QueryOptions::nearest_per_link, the pairs beyond the cutoff are visited per link in the
+/// order of their box gaps until a gap exceeds the nearest distance found. No allocation in
+/// steady state (see signed_distance).
 /// Throws std::invalid_argument when the pose vectors have the wrong size.
 void compute_distances(const Scene& scene, SceneData& data,
                        const std::vector<Eigen::Isometry3d>& link_poses_W,

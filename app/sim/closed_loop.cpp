@@ -44,7 +44,8 @@ std::unique_ptr<World> make_world(const Scenario& scenario, std::vector<collisio
   auto world = std::make_unique<World>(scenario.model, world_options(scenario));
   for (const ObstacleSpec& obstacle : scenario.obstacles) {
     collision::TriangleMesh mesh = effective_mesh(obstacle);
-    world->add_obstacle(mesh, obstacle_pose(obstacle, 0.0), collision::is_convex(mesh));
+    world->add_obstacle(mesh, obstacle_pose(obstacle, 0.0), collision::is_convex(mesh),
+                        obstacle.motion.kind != MotionKind::kStatic);
     shapes.push_back(collision::Shape::from_mesh(std::move(mesh)));
   }
   return world;
@@ -76,7 +77,12 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, AvoidanceMode mode)
       v_(scenario.model.nq()) {
   options_.mode = mode;
   query_.cutoff = scenario.controller.field.rho0;
-  every_pair_query_.cutoff = std::numeric_limits<double>::infinity();
+  sample_query_.cutoff = scenario.controller.field.rho0;
+  sample_query_.nearest_per_link = true;
+  for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
+    if (scenario.obstacles[o].motion.kind != MotionKind::kStatic)
+      moving_obstacles_.push_back(static_cast<int>(o));
+  }
   const size_t pairs = scene_->link_count() * std::max<size_t>(1, scenario.obstacles.size());
   proximities_.reserve(pairs);
   control_.active.reserve(std::max(control_.active.capacity(), pairs));
@@ -89,8 +95,10 @@ ClosedLoop::~ClosedLoop() = default;
 
 void ClosedLoop::restart() {
   world_->set_state(scenario_.robot.q0, scenario_.robot.v0);
-  for (size_t o = 0; o < scenario_.obstacles.size(); ++o)
-    world_->set_obstacle_pose(static_cast<int>(o), obstacle_pose(scenario_.obstacles[o], 0.0));
+  for (size_t o = 0; o < scenario_.obstacles.size(); ++o) {
+    obstacle_poses_[o] = obstacle_pose(scenario_.obstacles[o], 0.0);
+    world_->set_obstacle_pose(static_cast<int>(o), obstacle_poses_[o]);
+  }
   core::hold_current_pose(controller_model_, ee_, control_, scenario_.robot.q0);
   core::hold_tracking_origin(controller_model_, options_.tracking, control_, scenario_.robot.q0);
   core::reset_torque_history(controller_model_, options_, control_);
@@ -109,13 +117,13 @@ const std::vector<Contact>& ClosedLoop::contacts() const {
   return world_->contacts();
 }
 
-void ClosedLoop::tick(bool every_pair) {
+void ClosedLoop::tick(bool sample) {
   const double t = time();
-  // 1. State and obstacle poses.
+  // 1. State and obstacle poses (a static obstacle stays where restart() put it).
   world_->read_state(q_, v_);
-  for (size_t o = 0; o < scenario_.obstacles.size(); ++o) {
+  for (int o : moving_obstacles_) {
     obstacle_poses_[o] = obstacle_pose(scenario_.obstacles[o], t);
-    world_->set_obstacle_pose(static_cast<int>(o), obstacle_poses_[o]);
+    world_->set_obstacle_pose(o, obstacle_poses_[o]);
   }
   // 2–3. Kinematics of the controller's model at the measured q (computed once: the sensor
   // places the links with it and the controller goes on from it), and the scene query.
@@ -130,11 +138,14 @@ void ClosedLoop::tick(bool every_pair) {
       link_poses_[l] = core::link_pose(controller_model_, kinematics, static_cast<int>(l));
   }
   collision::compute_distances(*scene_, scene_data_, link_poses_, obstacle_poses_,
-                               every_pair ? every_pair_query_ : query_);
+                               sample ? sample_query_ : query_);
   proximities_.clear();
   clearance_ = std::numeric_limits<double>::infinity();
   const double rho0 = options_.field.rho0;
-  for (const collision::LinkObstacleDistance& pair : scene_data_.pairs) {
+  // The evaluated pairs in pair order (link by link, obstacles in order), as the controller
+  // has always received them.
+  for (int index : scene_data_.evaluated) {
+    const collision::LinkObstacleDistance& pair = scene_data_.pairs[index];
     if (!pair.computed) continue;
     clearance_ = std::min(clearance_, pair.distance);
     if (!field_acts_on_[pair.link] || !(pair.distance < rho0)) continue;

@@ -27,10 +27,11 @@ class ClosedLoop {
   ClosedLoop& operator=(const ClosedLoop&) = delete;
 
   /// One tick at t = step() · dt: read (q, q̇) from Bullet and move the obstacles to their
-  /// poses at t; forward kinematics; the scene query (cut off at ρ_0, or at infinity when
-  /// `every_pair` is set, which gives every link's clearance for the time series); the control
-  /// law; one Bullet step. No allocation in steady state (tests/app/tick_allocation_test.cpp).
-  void tick(bool every_pair = false);
+  /// poses at t; forward kinematics; the scene query (cut off at ρ_0; when `sample` is set,
+  /// a logged sample, it also finds every link's nearest obstacle at any distance, the time
+  /// series' clearance columns); the control law; one Bullet step. No allocation in steady
+  /// state (tests/app/tick_allocation_test.cpp).
+  void tick(bool sample = false);
 
   /// Back to the scenario's initial state at t = 0 (same world, scene and controller), with
   /// the primary-task target re-taken at q0.
@@ -70,7 +71,8 @@ class ClosedLoop {
   std::unique_ptr<World> world_;  // built together with scene_ (same meshes)
   std::unique_ptr<collision::Scene> scene_;
   collision::SceneData scene_data_;
-  collision::QueryOptions query_, every_pair_query_;
+  collision::QueryOptions query_, sample_query_;
+  std::vector<int> moving_obstacles_;  // obstacles whose motion is not static
   std::vector<Eigen::Isometry3d> link_poses_, obstacle_poses_;
   std::vector<core::LinkProximity> proximities_;
   std::vector<bool> field_acts_on_;

@@ -342,6 +342,8 @@ World::World(const core::Model& model, const WorldOptions& options)
   s.world = std::make_unique<btMultiBodyDynamicsWorld>(&s.dispatcher, &s.broadphase, &s.solver,
                                                        &s.collision_configuration);
   s.world->setGravity(to_bt(options.gravity));
+  // Bounds of sleeping objects (static obstacles) are not recomputed every step.
+  s.world->setForceUpdateAllAabbs(false);
   s.build_multibody();
   s.build_colliders();
   s.build_joint_limits();
@@ -355,7 +357,7 @@ World::World(const core::Model& model, const WorldOptions& options)
 World::~World() = default;
 
 int World::add_obstacle(const collision::TriangleMesh& mesh, const Eigen::Isometry3d& pose,
-                        bool convex) {
+                        bool convex, bool moves) {
   Impl& s = *impl_;
   if (mesh.vertices.empty() || mesh.triangles.empty()) {
     throw collision::MeshError("obstacle mesh '" + mesh.source + "' has no triangles");
@@ -390,10 +392,15 @@ int World::add_obstacle(const collision::TriangleMesh& mesh, const Eigen::Isomet
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, obstacle->shape.get());
   obstacle->body = std::make_unique<btRigidBody>(info);
   btRigidBody& body = *obstacle->body;
-  // Kinematic, not static: it moves, and Bullet derives its velocity from the pose change.
-  body.setCollisionFlags((body.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT) |
-                         btCollisionObject::CF_KINEMATIC_OBJECT);
-  body.forceActivationState(DISABLE_DEACTIVATION);
+  // A moving obstacle is kinematic: Bullet derives its velocity from the pose change. A static
+  // one stays static and asleep, so that a step neither computes its velocity nor updates its
+  // bounds (the world updates only active objects' bounds); the arm, always active, still
+  // collides with it.
+  if (moves) {
+    body.setCollisionFlags((body.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT) |
+                           btCollisionObject::CF_KINEMATIC_OBJECT);
+    body.forceActivationState(DISABLE_DEACTIVATION);
+  }
   if (s.options.contact_stiffness > 0) {
     body.setContactStiffnessAndDamping(s.options.contact_stiffness, s.options.contact_damping);
   }
@@ -403,6 +410,7 @@ int World::add_obstacle(const collision::TriangleMesh& mesh, const Eigen::Isomet
   body.setUserIndex(index);
   body.setUserIndex2(kObstacleTag);
   s.world->addRigidBody(&body, kObstacleGroup, kArmGroup);
+  if (!moves) body.setActivationState(ISLAND_SLEEPING);  // its bounds, set here, stay
   s.obstacles.push_back(std::move(obstacle));
   return index;
 }
@@ -411,7 +419,13 @@ void World::set_obstacle_pose(int obstacle, const Eigen::Isometry3d& pose) {
   assert(obstacle >= 0 && obstacle < obstacle_count());
   // Only the world transform: the interpolation transform still holds the previous step's
   // pose, so Bullet's saveKinematicState gives the obstacle its velocity for contacts.
-  impl_->obstacles[obstacle]->body->setWorldTransform(to_bt(pose));
+  btRigidBody& body = *impl_->obstacles[obstacle]->body;
+  body.setWorldTransform(to_bt(pose));
+  if (body.isStaticObject()) {
+    // A step leaves a static body's bounds alone.
+    body.setInterpolationWorldTransform(body.getWorldTransform());
+    impl_->world->updateSingleAabb(&body);
+  }
 }
 
 int World::obstacle_count() const {

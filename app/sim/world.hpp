@@ -47,9 +47,13 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds a kinematic obstacle and returns its index. A convex mesh becomes a convex hull, a
-  /// non-convex one a triangle-mesh shape.
-  int add_obstacle(const collision::TriangleMesh& mesh, const Eigen::Isometry3d& pose, bool convex);
+  /// Adds an obstacle and returns its index. A convex mesh becomes a convex hull, a non-convex
+  /// one a triangle-mesh shape. A moving obstacle is a kinematic body (Bullet derives its
+  /// velocity from its pose change every step); one that does not move (`moves` false) is a
+  /// static body, which costs a step nothing until the arm's bounds reach it.
+  int add_obstacle(const collision::TriangleMesh& mesh, const Eigen::Isometry3d& pose, bool convex,
+                   bool moves = true);
+  /// Places an obstacle for the next step (a static one too: its broadphase bounds follow).
   void set_obstacle_pose(int obstacle, const Eigen::Isometry3d& pose);
   int obstacle_count() const;
 

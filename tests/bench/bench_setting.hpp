@@ -3,6 +3,7 @@
 // ready pose with a sphere, a box and a rock, each within ρ_0 of one link.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,26 @@ inline const app::Scenario& three_obstacles() {
 inline app::Scenario first_obstacles(int count) {
   app::Scenario scenario = three_obstacles();
   scenario.obstacles.resize(count);
+  return scenario;
+}
+
+/// The three-obstacle scenario with `far` static obstacles added 1.2–1.8 m from the base (far
+/// beyond ρ_0 and out of the arm's reach), cycling through the box, rock and sphere meshes:
+/// far obstacle i (from 1) at radius 1.2 + 0.1 (i mod 7) m, azimuth i times the golden angle,
+/// height 0.1 (i mod 9) m, as tests/bench/far_obstacles.sh places them around Fig. 5.
+inline app::Scenario with_far_obstacles(int far) {
+  const app::Scenario& near = three_obstacles();
+  app::Scenario scenario = near;
+  const int meshes[3] = {1, 2, 0};  // box, rock, sphere
+  for (int i = 1; i <= far; ++i) {
+    app::ObstacleSpec obstacle = near.obstacles[meshes[i % 3]];
+    obstacle.name = "far_" + std::to_string(i);
+    obstacle.motion = app::ObstacleMotion{};  // static
+    const double r = 1.2 + 0.1 * (i % 7), a = 2.39996 * i;
+    obstacle.pose = Eigen::Isometry3d::Identity();
+    obstacle.pose.translation() = Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.1 * (i % 9));
+    scenario.obstacles.push_back(std::move(obstacle));
+  }
   return scenario;
 }
 

@@ -79,6 +79,44 @@ void BM_SceneQueryAllPairs(benchmark::State& state) {
 }
 BENCHMARK(BM_SceneQueryAllPairs)->Arg(1)->Arg(3);
 
+// The query with the three obstacles near the arm and N static ones far from it
+// (bench::with_far_obstacles): cut off at ρ_0 (a tick), or also finding every link's nearest
+// obstacle at any distance (a logged sample, QueryOptions::nearest_per_link).
+void far_query(benchmark::State& state, bool nearest_per_link) {
+  const app::Scenario scenario = bench::with_far_obstacles(static_cast<int>(state.range(0)));
+  const std::vector<Eigen::Isometry3d> link_poses = bench::initial_link_poses(scenario);
+  std::vector<collision::Shape> shapes;
+  for (const app::ObstacleSpec& obstacle : scenario.obstacles)
+    shapes.push_back(collision::Shape::from_mesh(obstacle.mesh));
+  const std::vector<Eigen::Isometry3d> poses = bench::initial_obstacle_poses(scenario);
+  const collision::Scene scene(scenario.model, shapes);
+  collision::SceneData data(scene);
+  collision::QueryOptions options;
+  options.cutoff = scenario.controller.field.rho0;
+  options.nearest_per_link = nearest_per_link;
+  for (auto _ : state) {
+    collision::compute_distances(scene, data, link_poses, poses, options);
+    benchmark::DoNotOptimize(data.nearest.data());
+  }
+  state.counters["pairs_computed"] = data.pairs_computed;
+  state.counters["pairs_culled"] = data.pairs_culled;
+}
+
+void BM_SceneQueryFar(benchmark::State& state) {
+  far_query(state, false);
+}
+BENCHMARK(BM_SceneQueryFar)->Name("BM_SceneQuery/Far")->Arg(0)->Arg(8)->Arg(32)->Arg(64);
+
+void BM_SceneQueryNearestFar(benchmark::State& state) {
+  far_query(state, true);
+}
+BENCHMARK(BM_SceneQueryNearestFar)
+    ->Name("BM_SceneQueryNearestPerLink/Far")
+    ->Arg(0)
+    ->Arg(8)
+    ->Arg(32)
+    ->Arg(64);
+
 // The same query with the rock replaced by the (non-convex) torus 6.5 cm from link 3: its
 // 65-part decomposition dominates the query, which is why the setting leaves it out.
 void BM_SceneQueryTorus(benchmark::State& state) {

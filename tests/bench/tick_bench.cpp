@@ -84,4 +84,20 @@ void BM_ClosedLoopTick(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedLoopTick)->Arg(3);
 
+// The same three obstacles near the arm and N static ones far from it (1.2–1.8 m from the
+// base, bench::with_far_obstacles), ticking as a run logging at 100 Hz does: every tenth tick
+// is a logged sample, whose query also finds every link's nearest obstacle (the time series'
+// clearance columns). A tick should cost what the near obstacles cost, whatever N.
+void BM_ClosedLoopTickFar(benchmark::State& state) {
+  const app::Scenario scenario = bench::with_far_obstacles(static_cast<int>(state.range(0)));
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  constexpr long kLogEvery = 10;  // log_rate 100 Hz at dt 1 ms
+  for (auto _ : state) {
+    if (loop.step() == kTicksPerRun) loop.restart();
+    loop.tick(loop.step() % kLogEvery == 0);
+  }
+  state.counters["obstacles"] = static_cast<double>(scenario.obstacles.size());
+}
+BENCHMARK(BM_ClosedLoopTickFar)->Name("BM_ClosedLoopTick/Far")->Arg(0)->Arg(8)->Arg(32)->Arg(64);
+
 }  // namespace
