@@ -10,3 +10,5 @@ if(NOT NSQ_SANITIZE)
 endif()
 nsq_add_unit_test(collision_bullet_crosscheck_test SOURCES bullet_crosscheck_test.cpp
   LIBS nsq::collision nsq_bullet)
+nsq_add_unit_test(collision_scene_culling_test SOURCES scene_culling_test.cpp
+  LIBS nsq::collision nsq::core)
