@@ -70,3 +70,4 @@ nsq_add_unit_test(app_held_task_run_test SOURCES held_task_run_test.cpp LIBS nsq
 # nsq view and the replay log (the page itself: tests/viewer, label `viewer`).
 nsq_add_unit_test(app_view_test SOURCES view_test.cpp LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_view_test nsq)
+nsq_add_unit_test(app_far_obstacles_test SOURCES far_obstacles_test.cpp LIBS nsq::app)
