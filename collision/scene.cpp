@@ -164,11 +164,18 @@ struct SceneQuery {
       data.candidates.clear();
       for (int o = 0; o < scene.obstacle_count(); ++o) {
         const double gap = box_gap(data.link_boxes[slot], data.obstacle_boxes[o]);
-        if (gap > cutoff) data.candidates.emplace_back(gap, o);  // the cutoff skipped it
+        // Skipped by the cutoff, and not already proven farther than the nearest one.
+        if (gap > cutoff && !(gap > data.nearest[slot].distance))
+          data.candidates.emplace_back(gap, o);
       }
-      std::sort(data.candidates.begin(), data.candidates.end());
-      for (const auto& [gap, o] : data.candidates) {
-        if (gap > data.nearest[slot].distance) break;
+      // Nearest box first (on equal gaps the lower obstacle), taken out one at a time: the
+      // first one or two evaluated usually leave every other box farther.
+      while (!data.candidates.empty()) {
+        const auto next = std::min_element(data.candidates.begin(), data.candidates.end());
+        if (next->first > data.nearest[slot].distance) break;
+        const int o = next->second;
+        *next = data.candidates.back();
+        data.candidates.pop_back();
         evaluate(scene, data, slot, o, link_poses_W, obstacle_poses_W, unbounded, narrow);
       }
     }
