@@ -432,8 +432,8 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
     // A signal stops the run between ticks; nothing has been written yet.
     if (k % 256 == 0) throw_if_interrupted();
     const double t = k * dt;
-    // One tick; the query on logged samples computes every pair, giving every link's
-    // clearance, the cut-off one the field's input.
+    // One tick; the query on logged samples also finds every link's nearest obstacle (its
+    // clearance column), the cut-off one the field's input.
     const bool sample = k % log_every == 0;
     loop.tick(sample);
     const core::LinkAvoidance* nearest = metrics.record(k, t, loop);

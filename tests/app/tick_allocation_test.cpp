@@ -46,7 +46,7 @@ TEST_F(TickAllocation, TheCounterSeesMallocAndNew) {
 // pairs of the initial poses over the first two steps.
 constexpr long kWarmUpTicks = 2;
 
-// Runs `scenario` tick by tick (every tenth with the every-pair query of a logged sample) and
+// Runs `scenario` tick by tick (every tenth with the query of a logged sample) and
 // counts each tick's allocations after the warm-up. Returns the ticks that allocated although
 // Bullet created no broadphase pair in them; a new pair is the one event at which Bullet
 // allocates (the pair's collision algorithm, see World::pairs_created) and is reported in

@@ -33,7 +33,7 @@ Eigen::Isometry3d at(const Eigen::Vector3d& p) {
 
 // One tick's query in the benchmarks' setting (three_obstacles.yaml): the first `count` of
 // the sphere, box and rock at their initial poses, the Panda at q0, the cutoff at ρ_0 as in
-// app::ClosedLoop::tick (or infinity: every pair, what a logged sample and `nsq inspect` do).
+// app::ClosedLoop::tick (or infinity: every pair, what `nsq inspect` does).
 void scene_query(benchmark::State& state, const std::vector<collision::Shape>& shapes,
                  const std::vector<Eigen::Isometry3d>& obstacle_poses, double cutoff) {
   const app::Scenario& scenario = bench::three_obstacles();
