@@ -103,8 +103,14 @@ ReplayLog::ReplayLog(const Scenario& scenario, const ClosedLoop& loop, long samp
     : scenario_(scenario),
       loop_(loop),
       ee_(scenario.model.link_index(scenario.robot.ee)),
+      static_poses_(scenario.obstacles.size()),
       j_s_(3, scenario.model.nq()) {
   const collision::Scene& scene = loop.scene();
+  // A static obstacle stays where the loop placed it (ClosedLoop::tick moves only the others).
+  for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
+    if (scenario.obstacles[o].motion.kind == MotionKind::kStatic)
+      put(static_poses_[o], loop.obstacle_poses()[o]);
+  }
   std::string header = "t";
   for (int slot = 0; slot < scene.link_count(); ++slot)
     add_columns(header, "link." + scenario.model.links[scene.link(slot)].name, kPose, 7);
@@ -135,8 +141,13 @@ void ReplayLog::record(double t) {
   csv_.append(time, std::to_chars(time, time + sizeof time, t, std::chars_format::fixed, 6).ptr);
   for (int slot = 0; slot < scene.link_count(); ++slot)
     put(csv_, loop_.link_poses()[scene.link(slot)]);
-  for (const Eigen::Isometry3d& pose : loop_.obstacle_poses())
-    put(csv_, pose);
+  for (size_t o = 0; o < static_poses_.size(); ++o) {
+    if (static_poses_[o].empty()) {
+      put(csv_, loop_.obstacle_poses()[o]);
+    } else {
+      csv_ += static_poses_[o];
+    }
+  }
   put(csv_, Eigen::Vector3d(loop_.link_poses()[ee_].translation()));
   put(csv_, Eigen::Vector3d(control.target.translation()));
 

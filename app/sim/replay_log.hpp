@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "app/files/scenario.hpp"
 
@@ -42,6 +43,9 @@ class ReplayLog {
   const ClosedLoop& loop_;
   int ee_ = -1;
   std::string csv_;
+  // Per obstacle, the formatted pose of a static one (empty for a moving one): formatted
+  // once, so that a sample costs nothing per static obstacle but an append.
+  std::vector<std::string> static_poses_;
   Eigen::MatrixXd j_s_;  // scratch: the control point's Jacobian
 };
 
