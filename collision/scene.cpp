@@ -37,6 +37,28 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   return gap.norm();
 }
 
+// The square of box_gap, without its square root, for tests that only need to be
+// conservative: summed in another order than box_gap's norm, it may differ from box_gap² by a
+// few units in the last place, which kFarSlack covers.
+inline double box_gap_squared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double g = std::max(std::max(a.min()[i] - b.max()[i], b.min()[i] - a.max()[i]), 0.0);
+    sum += g * g;
+  }
+  return sum;
+}
+
+// Relative slack on a squared distance: far beyond the rounding of box_gap_squared and of
+// the squared threshold (a few 1e-16), far below any distance that matters.
+constexpr double kFarSlack = 1e-12;
+
+// True when boxes with this squared gap are proven farther apart than `distance` (m), i.e.
+// box_gap > distance, with the slack for rounding. A negative distance is beaten by any gap.
+inline bool proven_farther(double gap_squared, double distance) {
+  return distance < 0 || gap_squared > distance * distance * (1 + kFarSlack);
+}
+
 }  // namespace
 
 Scene::Scene(const core::Model& model, const std::vector<Shape>& obstacles,
@@ -65,6 +87,7 @@ SceneData::SceneData(const Scene& scene)
       link_boxes(static_cast<size_t>(scene.link_count())),
       obstacle_boxes(static_cast<size_t>(scene.obstacle_count())) {
   evaluated.reserve(pairs.size());
+  evaluated_pair.assign(pairs.size(), 0);
   near_obstacles.reserve(obstacle_boxes.size());
   candidates.reserve(obstacle_boxes.size());
   for (int slot = 0; slot < scene.link_count(); ++slot) {
@@ -89,6 +112,7 @@ struct SceneQuery {
       pair.computed = false;
       pair.degenerate = false;
       pair.distance = std::numeric_limits<double>::infinity();
+      data.evaluated_pair[index] = 0;
     }
     data.evaluated.clear();
     for (LinkObstacleDistance& nearest : data.nearest) {
@@ -99,10 +123,11 @@ struct SceneQuery {
     }
   }
 
-  // World boxes of every link and obstacle, and the obstacles whose box is within `cutoff` of
-  // the box around all links. That box contains every link's box, so its gap to an obstacle's
-  // box is at most the gap of any link's box (exactly so in floating point: the bounds are
-  // mins and maxes of the same numbers, and the gap is monotone in them).
+  // World boxes of every link and obstacle, and the obstacles whose box is not proven farther
+  // than `cutoff` from the box around all links. That box contains every link's box, so its
+  // gap to an obstacle's box is at most any link's (its bounds are mins and maxes of the same
+  // numbers, and the gap is monotone in them); with kFarSlack over the rounding, an obstacle
+  // left out is one the per-link test (box_gap > cutoff) skips for every link.
   static void broadphase(const Scene& scene, SceneData& data, const Poses& link_poses_W,
                          const Poses& obstacle_poses_W, double cutoff) {
     Eigen::AlignedBox3d arm;
@@ -114,7 +139,7 @@ struct SceneQuery {
     data.near_obstacles.clear();
     for (int o = 0; o < scene.obstacle_count(); ++o) {
       data.obstacle_boxes[o] = world_box(scene.obstacles_[o].bounds(), obstacle_poses_W[o]);
-      if (!arm.isEmpty() && !(box_gap(arm, data.obstacle_boxes[o]) > cutoff))
+      if (!arm.isEmpty() && !proven_farther(box_gap_squared(arm, data.obstacle_boxes[o]), cutoff))
         data.near_obstacles.push_back(o);
     }
   }
@@ -130,6 +155,7 @@ struct SceneQuery {
     const int index = slot * scene.obstacle_count() + o;
     LinkObstacleDistance& pair = data.pairs[index];
     data.evaluated.push_back(index);
+    data.evaluated_pair[index] = 1;
     ++data.pairs_computed;
     for (size_t e = 0; e < link.elements.size(); ++e) {
       narrow.cutoff = pair.distance > 0 ? std::min(cutoff, pair.distance) : cutoff;
@@ -153,26 +179,26 @@ struct SceneQuery {
   }
 
   // Every link's nearest obstacle beyond the cutoff: the pairs the cutoff skipped, nearest box
-  // first, until a box is farther than the nearest distance found (a box's gap is a lower
-  // bound of the pair's distance, so the pairs left are farther; a gap equal to it is still
-  // evaluated, for the tie rule).
+  // first, until a box is proven farther than the nearest distance found (a box's gap is a
+  // lower bound of the pair's distance, so the pairs left are farther; a gap equal to it is
+  // still evaluated, for the tie rule).
   static void nearest_beyond(const Scene& scene, SceneData& data, const Poses& link_poses_W,
-                             const Poses& obstacle_poses_W, double cutoff,
-                             const DistanceOptions& narrow) {
+                             const Poses& obstacle_poses_W, const DistanceOptions& narrow) {
     const double unbounded = std::numeric_limits<double>::infinity();
     for (int slot = 0; slot < scene.link_count(); ++slot) {
       data.candidates.clear();
+      const int first = slot * scene.obstacle_count();
       for (int o = 0; o < scene.obstacle_count(); ++o) {
-        const double gap = box_gap(data.link_boxes[slot], data.obstacle_boxes[o]);
-        // Skipped by the cutoff, and not already proven farther than the nearest one.
-        if (gap > cutoff && !(gap > data.nearest[slot].distance))
-          data.candidates.emplace_back(gap, o);
+        if (data.evaluated_pair[first + o]) continue;  // within the cutoff
+        const double gap_squared = box_gap_squared(data.link_boxes[slot], data.obstacle_boxes[o]);
+        if (!proven_farther(gap_squared, data.nearest[slot].distance))
+          data.candidates.emplace_back(gap_squared, o);
       }
       // Nearest box first (on equal gaps the lower obstacle), taken out one at a time: the
       // first one or two evaluated usually leave every other box farther.
       while (!data.candidates.empty()) {
         const auto next = std::min_element(data.candidates.begin(), data.candidates.end());
-        if (next->first > data.nearest[slot].distance) break;
+        if (proven_farther(next->first, data.nearest[slot].distance)) break;
         const int o = next->second;
         *next = data.candidates.back();
         data.candidates.pop_back();
@@ -213,8 +239,7 @@ void compute_distances(const Scene& scene, SceneData& data,
     }
   }
   if (options.nearest_per_link) {
-    SceneQuery::nearest_beyond(scene, data, link_poses_W, obstacle_poses_W, options.cutoff,
-                               options.distance);
+    SceneQuery::nearest_beyond(scene, data, link_poses_W, obstacle_poses_W, options.distance);
   }
   data.pairs_culled = links * obstacles - data.pairs_computed;
 }

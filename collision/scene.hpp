@@ -102,6 +102,7 @@ struct SceneData {
   /// Indices into `pairs` of the pairs the last query evaluated (passed to the narrow phase),
   /// increasing: every computed pair is among them, so a reader need not scan all pairs.
   std::vector<int> evaluated;
+  std::vector<char> evaluated_pair;  ///< scratch: 1 for the pairs listed in `evaluated`
   /// nearest[slot]: the link's pair with the smallest distance (obstacle −1 when none within
   /// the cutoff); on ties the lowest obstacle index.
   std::vector<LinkObstacleDistance> nearest;
@@ -111,7 +112,8 @@ struct SceneData {
   std::vector<Eigen::AlignedBox3d> link_boxes;      ///< scratch: world bounds per slot
   std::vector<Eigen::AlignedBox3d> obstacle_boxes;  ///< scratch: world bounds per obstacle
   std::vector<int> near_obstacles;  ///< scratch: obstacles within the cutoff of the arm's box
-  /// scratch (QueryOptions::nearest_per_link): box gap and obstacle of one link's candidates
+  /// scratch (QueryOptions::nearest_per_link): squared box gap and obstacle of one link's
+  /// candidates
   std::vector<std::pair<double, int>> candidates;
 };
 
