@@ -53,10 +53,11 @@ inline double box_gap_squared(const Eigen::AlignedBox3d& a, const Eigen::Aligned
 // the squared threshold (a few 1e-16), far below any distance that matters.
 constexpr double kFarSlack = 1e-12;
 
-// True when boxes with this squared gap are proven farther apart than `distance` (m), i.e.
-// box_gap > distance, with the slack for rounding. A negative distance is beaten by any gap.
+// True when what boxes with this squared gap contain is proven farther apart than `distance`
+// (m): box_gap > distance, with the slack for rounding. Against a negative distance (a
+// penetration) any positive gap proves it; a zero gap (overlapping boxes) proves nothing.
 inline bool proven_farther(double gap_squared, double distance) {
-  return distance < 0 || gap_squared > distance * distance * (1 + kFarSlack);
+  return distance < 0 ? gap_squared > 0 : gap_squared > distance * distance * (1 + kFarSlack);
 }
 
 }  // namespace
