@@ -10,6 +10,7 @@ add_library(nsq_app
   sim/world.cpp
   sim/closed_loop.cpp
   sim/limit_monitor.cpp
+  sim/posture_recovery.cpp
   sim/run.cpp
   sim/batch.cpp
   sim/interrupt.cpp
@@ -18,6 +19,7 @@ add_library(nsq_app
   files/yaml_reader.cpp
   files/scenario.cpp
   files/limits_reader.cpp
+  files/posture_reader.cpp
   files/sweep.cpp
   files/expect.cpp
   files/projector_stiffness.cpp

@@ -14,6 +14,7 @@ add_library(nsq_core
   repulsive_field.cpp
   avoidance_controller.cpp
   tracking_task.cpp
+  posture_task.cpp
   response_metrics.cpp
 )
 add_library(nsq::core ALIAS nsq_core)

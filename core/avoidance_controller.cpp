@@ -144,6 +144,7 @@ ControllerData::ControllerData(const Model& model)
   const int n = model.nq();
   tau_previous = Eigen::VectorXd::Zero(n);
   tau_avoidance_previous = Eigen::VectorXd::Zero(n);
+  tau_posture = Eigen::VectorXd::Zero(n);
   j_n = Eigen::RowVectorXd::Zero(n);
   for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
                              &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
@@ -460,6 +461,11 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   } else {
     data.tau_step.noalias() = data.projector.transpose * data.tau_secondary;
     data.tau_step += data.tau_direct;
+  }
+  // The posture task (eq. 5), already in the range of N_Pᵀ, is limited with the avoidance.
+  if (options.posture.enabled()) {
+    data.tau_posture = posture_torque(options.posture, data.projector, d.q, v);
+    data.tau_step += data.tau_posture;
   }
   data.tau_base = data.tau_task + data.tau_damping;
   data.limit_scale = kinematic_scale(model, options, data, v, h_plus_g, a);

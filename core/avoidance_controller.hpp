@@ -5,7 +5,7 @@
 // controllable directions ("projected", eq. 14).
 //
 //   τ = J_Pᵀ Λ_P (a_P − J̇_P q̇) + h + g + N_Pᵀ (−D q̇ − A K_N q̇) + s · N_Pᵀ Σ_i J_S,iᵀ F_S,i
-//       [+ Σ_i J_S,iᵀ F_obs,i in `full`]
+//       [+ Σ_i J_S,iᵀ F_obs,i in `full`] [+ s · N_Pᵀ Γ_S, the posture task of eq. 5]
 //
 // An optional tracking task (tracking_task.hpp, the paper's Fig. 3 and 4) adds J_Tᵀ F_T inside
 // the avoidance sum: its force at a point fixed to a link, as is or re-directed by eq. 14 by the
@@ -47,6 +47,7 @@
 #include "core/data.hpp"
 #include "core/model.hpp"
 #include "core/nullspace_projector.hpp"
+#include "core/posture_task.hpp"
 #include "core/projected_force.hpp"
 #include "core/repulsive_field.hpp"
 #include "core/tracking_task.hpp"
@@ -124,6 +125,10 @@ struct ControllerOptions {
   /// Optional secondary tracking task (Fig. 3, 4): its force goes through the null space as
   /// is (unprojected, full) or re-directed by eq. 14 (projected); none applies no force.
   TrackingTaskOptions tracking;
+  /// Optional null-space posture task (eq. 5, posture_task.hpp): its torque joins the
+  /// avoidance torque past the projector, so the joint limits scale it and the torque rate
+  /// shares it as they do avoidance. Off unless a target is given.
+  PostureTaskOptions posture;
   /// Eigenvalues of Λ_P⁻¹ below this (relative to the largest) are treated as singular
   /// directions of the primary task and get no task force (dimensionless).
   double task_inertia_tolerance = 1e-8;
@@ -191,6 +196,7 @@ struct ControllerData {
   /// reset_torque_history to the torque holding the arm at rest).
   Eigen::VectorXd tau_previous;
   Eigen::VectorXd tau_avoidance_previous;  ///< avoidance torque applied at the last tick, N·m
+  Eigen::VectorXd tau_posture;  ///< the posture task's torque this tick asked for, N·m (0: off)
   // Scratch.
   Eigen::MatrixXd j_p, j_s;
   Eigen::RowVectorXd j_n;  ///< nᵀ J_S of the critical pair (safety priority)

@@ -1,6 +1,7 @@
 #include "app/files/expect.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -77,6 +78,16 @@ std::vector<ExpectationCheck> check_expectations(const Scenario& scenario,
       if (e.max_saturated_steps) {
         add("max_saturated_steps", "<= " + std::to_string(*e.max_saturated_steps),
             std::to_string(s.saturated_steps), s.saturated_steps <= *e.max_saturated_steps);
+      }
+      if (e.posture_error_below) {
+        add("posture_error_below", "< " + format("%.3f deg", *e.posture_error_below * 180 / M_PI),
+            format("%.3f deg", s.posture_error_final_rad * 180 / M_PI),
+            s.posture_error_final_rad < *e.posture_error_below);
+      }
+      if (e.recovery_time_below) {
+        add("recovery_time_below", "< " + format("%.3f s", *e.recovery_time_below),
+            s.recovery_time_s ? format("%.3f s", *s.recovery_time_s) : "null (not recovered)",
+            s.recovery_time_s && *s.recovery_time_s < *e.recovery_time_below);
       }
     }
   }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/files/limits_reader.hpp"
+#include "app/files/posture_reader.hpp"
 #include "app/files/projector_stiffness.hpp"
 #include "app/files/yaml_reader.hpp"
 #include "collision/scene.hpp"
@@ -152,11 +153,15 @@ Expectation read_expectation(const std::string& file, const YAML::Node& node,
           "a whole number >= 0")) {
     e.max_saturated_steps = static_cast<int>(*steps);
   }
+  e.posture_error_below = optional_number("posture_error_below", positive, "an angle > 0 (rad)");
+  e.recovery_time_below = optional_number("recovery_time_below", positive, "a time > 0 (s)");
   if (!e.contact && !e.reaches_zone && !e.min_clearance_above && !e.ee_drift_below &&
-      !e.ee_rot_drift_below && !e.peak_force_below && !e.max_saturated_steps) {
+      !e.ee_rot_drift_below && !e.peak_force_below && !e.max_saturated_steps &&
+      !e.posture_error_below && !e.recovery_time_below) {
     r.fail(node, "",
            "expected at least one check (contact, reaches_zone, min_clearance_above, "
-           "ee_drift_below, ee_rot_drift_below, peak_force_below, max_saturated_steps)");
+           "ee_drift_below, ee_rot_drift_below, peak_force_below, max_saturated_steps, "
+           "posture_error_below, recovery_time_below)");
   }
   r.finish();
   return e;
@@ -361,7 +366,7 @@ void read_controller_model(MapReader& r, const fs::path& base, Scenario& s) {
 
 // controller: kp_position, kd_position, kp_orientation, kd_orientation, projector,
 // null_damping, null_inertia_damping, cancel_bias, torque_limits (default: the URDF's effort
-// limits), limits, urdf, model_error, model_error_seed. Gains beyond what a 1 kHz loop can
+// limits), limits, urdf, model_error, model_error_seed, posture. Gains beyond what a 1 kHz loop can
 // realise (stiffness 1e6 1/s², damping 1e4 1/s) make the physics meaningless: refused.
 core::ControllerOptions read_controller(MapReader& top, const fs::path& base, Scenario& s) {
   const core::Model& model = s.model;
@@ -397,6 +402,7 @@ core::ControllerOptions read_controller(MapReader& top, const fs::path& base, Sc
   }
   c.limits = read_controller_limits(r, s.plant_limits, s.simulation.dt);
   read_controller_model(r, base, s);
+  c.posture = read_controller_posture(r, model, s.robot.q0);
   r.finish();
   return c;
 }

@@ -91,7 +91,11 @@ struct Expectation {
   std::optional<double> ee_rot_drift_below;   ///< rad, largest orientation error below
   std::optional<double> peak_force_below;     ///< N, largest applied avoidance force below
   std::optional<int> max_saturated_steps;     ///< steps with a clamped torque, at most
-  int line = 0;                               ///< line of the block in the file
+  /// rad, every joint ends closer than this to the posture q_d (posture_error_final_rad)
+  std::optional<double> posture_error_below;
+  /// s, recovery_time_s is set and below this (with a posture task: back within 1° of q_d)
+  std::optional<double> recovery_time_below;
+  int line = 0;  ///< line of the block in the file
 };
 
 struct Scenario {

@@ -1,6 +1,7 @@
 #include "app/report/comparison_table.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <optional>
@@ -34,6 +35,10 @@ const std::vector<Row>& comparison_rows() {
       {"time in zone [s]", [](const RunSummary& s) { return number(s.time_in_zone_s, "%.3f"); }},
       {"recovery time [s]",
        [](const RunSummary& s) { return optional(s.recovery_time_s, "%.3f"); }},
+      {"posture error at end [deg]",
+       [](const RunSummary& s) {
+         return number(s.posture_error_final_rad * 180.0 / M_PI, "%.3f");
+       }},
       {"peak force [N]", [](const RunSummary& s) { return number(s.peak_force_N, "%.3f"); }},
       {"force impulse [N s]",
        [](const RunSummary& s) { return number(s.force_impulse_Ns, "%.4f"); }},

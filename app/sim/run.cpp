@@ -15,6 +15,7 @@
 #include "app/sim/closed_loop.hpp"
 #include "app/sim/csv_number.hpp"
 #include "app/sim/interrupt.hpp"
+#include "app/sim/posture_recovery.hpp"
 #include "app/sim/replay_log.hpp"
 #include "collision/scene.hpp"
 #include "core/avoidance_controller.hpp"
@@ -79,6 +80,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   doc["min_clearance_m"] = s.min_clearance_m;
   doc["time_in_zone_s"] = s.time_in_zone_s;
   doc["recovery_time_s"] = optional(s.recovery_time_s);
+  doc["posture_error_final_rad"] = s.posture_error_final_rad;
   doc["peak_force_N"] = s.peak_force_N;
   doc["force_impulse_Ns"] = s.force_impulse_Ns;
   doc["peak_null_torque_Nm"] = s.peak_null_torque_Nm;
@@ -125,6 +127,12 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   };
   if (c.projector == core::ProjectorKind::kStiffness)
     doc["parameters"]["projector_stiffness"] = matrix_json(c.projector_options.stiffness);
+  if (c.posture.enabled()) {
+    doc["parameters"]["posture"] = {{"form", core::posture_form_name(c.posture.form)},
+                                    {"target", vector_json(c.posture.target)},
+                                    {"kp", c.posture.kp},
+                                    {"kv", c.posture.kv}};
+  }
   const core::TrackingTaskOptions& task = c.tracking;
   if (task.enabled()) {
     doc["parameters"]["secondary_task"] = {
@@ -281,7 +289,10 @@ class RunRecorder {
         task_(scenario.controller.tracking),
         rho0_(scenario.controller.field.rho0),
         dt_(scenario.simulation.dt),
-        limits_(scenario.model, scenario.plant_limits, scenario.simulation.dt, tau_start) {
+        limits_(scenario.model, scenario.plant_limits, scenario.simulation.dt, tau_start),
+        posture_on_(scenario.controller.posture.enabled()),
+        posture_(posture_on_ ? scenario.controller.posture.target : scenario.robot.q0,
+                 M_PI / 180.0) {
     summary_.scenario = scenario.name;
     summary_.mode = mode;
     summary_.steps = steps;
@@ -316,6 +327,8 @@ class RunRecorder {
   double zone_entered_ = 0.0, last_exit_ = 0.0;
   std::vector<double> task_time_, task_offset_, task_error_;
   LimitMonitor limits_;  // what a real arm would have stopped on
+  bool posture_on_;
+  PostureRecovery posture_;  // the return to q_d (1°)
 };
 
 const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoop& loop) {
@@ -329,6 +342,7 @@ const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoo
   }
   if (control.saturated) ++summary_.saturated_steps;
   limits_.observe(t, loop.q(), loop.v(), control.tau);
+  posture_.observe(t, loop.q());
   if (control.activation > 0.0) summary_.task_yield_time_s += dt_;
   if (control.limit_scale < 1.0) ++summary_.limit_scaled_steps;
   summary_.min_clearance_m = std::min(summary_.min_clearance_m, clearance);
@@ -404,7 +418,11 @@ RunSummary RunRecorder::finish(double wall_time_s) {
                                              task_.start_time + task_.period, summary_.duration_s);
     }
   }
-  if (!ever_in_zone_) {
+  summary_.posture_error_final_rad = posture_.final_error();
+  if (posture_on_) {
+    if (!in_zone_)
+      summary_.recovery_time_s = posture_.recovery_time(ever_in_zone_ ? last_exit_ : 0);
+  } else if (!ever_in_zone_) {
     summary_.recovery_time_s = 0.0;
   } else if (!in_zone_) {
     summary_.recovery_time_s = last_exit_ - zone_entered_;

@@ -19,7 +19,11 @@ struct RunSummary {
   AvoidanceMode mode = AvoidanceMode::kNone;
   double min_clearance_m = 0.0;
   double time_in_zone_s = 0.0;
+  /// Without a posture task: from first entering ρ_0 to last leaving it. With one
+  /// (controller.posture): from the last link leaving ρ_0 to every joint within 1° of q_d.
   std::optional<double> recovery_time_s;
+  /// max_i |q_i − q_d,i| at the end, rad (q_d: the posture's target, or q0 without one).
+  double posture_error_final_rad = 0.0;
   double peak_force_N = 0.0;
   double force_impulse_Ns = 0.0;
   double peak_null_torque_Nm = 0.0;
