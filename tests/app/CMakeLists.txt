@@ -67,6 +67,12 @@ add_test(NAME scenario.fig5_panda_hand
 set_tests_properties(scenario.fig5_panda_hand PROPERTIES LABELS scenario)
 nsq_add_unit_test(app_held_task_run_test SOURCES held_task_run_test.cpp LIBS nsq::app)
 
+# Issue 20: the null-space posture task on whole runs (the fly-bys): label `scenario`.
+add_executable(app_posture_run_test posture_run_test.cpp)
+target_link_libraries(app_posture_run_test PRIVATE nsq::app nsq_test_support GTest::gtest_main)
+target_compile_options(app_posture_run_test PRIVATE ${NSQ_WARNINGS})
+gtest_discover_tests(app_posture_run_test PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
+
 # nsq view and the replay log (the page itself: tests/viewer, label `viewer`).
 nsq_add_unit_test(app_view_test SOURCES view_test.cpp LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_view_test nsq)

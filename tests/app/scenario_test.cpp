@@ -171,6 +171,32 @@ TEST(Scenario, ReadsTheProjectorStiffnessAsDiagonalOrFullMatrix) {
       0);
 }
 
+TEST(Scenario, ReadsThePostureTaskOffByDefault) {
+  EXPECT_FALSE(load_text("nsq_posture_none", "robot: {}\n").controller.posture.enabled());
+  EXPECT_FALSE(load_text("nsq_posture_false", "robot: {}\ncontroller: {posture: false}\n")
+                   .controller.posture.enabled());
+  // Defaults: the target is q0, the form eq. 5's, the documented gains.
+  const Scenario defaults = load_text(
+      "nsq_posture_defaults",
+      "robot: {q0: [0.9, -0.785, 0, -2.356, 0, 1.571, 0.785]}\ncontroller: {posture: {}}\n");
+  const core::PostureTaskOptions& d = defaults.controller.posture;
+  ASSERT_TRUE(d.enabled());
+  EXPECT_TRUE(CompareMatrices(d.target, defaults.robot.q0, 0));
+  EXPECT_EQ(d.form, core::PostureForm::kPaper);
+  EXPECT_DOUBLE_EQ(d.kp, 20.0);
+  EXPECT_DOUBLE_EQ(d.kv, 6.0);
+  const Scenario given =
+      load_text("nsq_posture_given",
+                "robot: {}\ncontroller:\n  posture: {form: projected_pd, kp: 50, "
+                "kv: 3, target: [0.1, -0.5, 0, -2, 0, 1.5, 0.7]}\n");
+  const core::PostureTaskOptions& g = given.controller.posture;
+  EXPECT_EQ(g.form, core::PostureForm::kProjectedPd);
+  EXPECT_DOUBLE_EQ(g.kp, 50.0);
+  EXPECT_DOUBLE_EQ(g.kv, 3.0);
+  EXPECT_TRUE(CompareMatrices(g.target,
+                              (Eigen::VectorXd(7) << 0.1, -0.5, 0, -2, 0, 1.5, 0.7).finished(), 0));
+}
+
 // Each malformed file's first line reads `# expect: TEXT`; loading it must throw an error that
 // starts with the file's path and contains TEXT.
 TEST(Scenario, EveryMalformedFileFailsWithItsExpectedMessage) {

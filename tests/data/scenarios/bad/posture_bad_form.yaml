@@ -1,0 +1,4 @@
+# expect: controller.posture.form: expected one of
+robot: {}
+controller:
+  posture: {form: pid}
