@@ -50,6 +50,18 @@ void put_limits(nlohmann::ordered_json& doc, const RunSummary& s) {
   doc["limit_scaled_steps"] = s.limit_scaled_steps;
 }
 
+// The posture task's parameters (issue 20), always the same keys (null when off) so that
+// summary.csv's columns line up across runs with and without one.
+void put_posture(nlohmann::ordered_json& parameters, const core::PostureTaskOptions& posture) {
+  const bool on = posture.enabled();
+  const nlohmann::ordered_json off(nullptr);
+  parameters["posture"] = {
+      {"form", on ? core::posture_form_name(posture.form) : "off"},
+      {"target", on ? nlohmann::ordered_json(vector_json(posture.target)) : off},
+      {"kp", on ? nlohmann::ordered_json(posture.kp) : off},
+      {"kv", on ? nlohmann::ordered_json(posture.kv) : off}};
+}
+
 }  // namespace
 
 void write_file_atomically(const fs::path& path, const std::string& content) {
@@ -127,12 +139,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   };
   if (c.projector == core::ProjectorKind::kStiffness)
     doc["parameters"]["projector_stiffness"] = matrix_json(c.projector_options.stiffness);
-  if (c.posture.enabled()) {
-    doc["parameters"]["posture"] = {{"form", core::posture_form_name(c.posture.form)},
-                                    {"target", vector_json(c.posture.target)},
-                                    {"kp", c.posture.kp},
-                                    {"kv", c.posture.kv}};
-  }
+  put_posture(doc["parameters"], c.posture);
   const core::TrackingTaskOptions& task = c.tracking;
   if (task.enabled()) {
     doc["parameters"]["secondary_task"] = {

@@ -150,6 +150,7 @@ TEST(Fig5, OutputsHaveTheDocumentedShape) {
                                          "min_clearance_m",
                                          "time_in_zone_s",
                                          "recovery_time_s",
+                                         "posture_error_final_rad",
                                          "peak_force_N",
                                          "force_impulse_Ns",
                                          "peak_null_torque_Nm",

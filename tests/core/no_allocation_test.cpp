@@ -10,12 +10,14 @@
 #include <random>
 
 #include "allocation_counter.hpp"
+#include "core/avoidance_controller.hpp"
 #include "core/bounded_matrix.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/null_axis.hpp"
 #include "core/null_space_quality.hpp"
 #include "core/nullspace_projector.hpp"
+#include "core/posture_task.hpp"
 #include "core/projected_force.hpp"
 #include "core/pseudo_inverse.hpp"
 #include "core/singularity.hpp"
@@ -132,6 +134,40 @@ TEST_F(NoAllocation, WholeTickChainFromKinematicsDoesNotAllocate) {
   tick();
   EXPECT_EQ(allocations_during(tick), 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST_F(NoAllocation, ControllerTickWithThePostureTaskDoesNotAllocate) {
+  // compute_control with the posture task (both forms) added to the null-space torque, one
+  // obstacle pair within ρ_0, the joint limits and the torque rate on.
+  const int ee = model.link_index("panda_link8");
+  ControllerOptions options;
+  options.torque_limits = model.effort_limits();
+  options.limits.velocity = model.velocity_limits();
+  options.limits.lower = model.lower_limits();
+  options.limits.upper = model.upper_limits();
+  q = test::panda_ready();
+  ControllerData control(model);
+  hold_current_pose(model, ee, control, q);
+  reset_torque_history(model, options, control);
+  options.posture.target = q;
+  options.posture.target[0] += 0.2;
+  LinkProximity pair;
+  pair.link = model.link_index("panda_link4");
+  pair.obstacle = 0;
+  pair.distance = 0.08;
+  forward_kinematics(model, data, q);
+  pair.p_link = link_pose(model, data, pair.link).translation();
+  pair.p_obstacle = pair.p_link - Eigen::Vector3d(0, 0.08, 0);
+  pair.normal = Eigen::Vector3d::UnitY();
+  const std::vector<LinkProximity> proximities{pair};
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(7, 0.1);
+  for (const PostureForm form : {PostureForm::kPaper, PostureForm::kProjectedPd}) {
+    options.posture.form = form;
+    auto tick = [&] { compute_control(model, ee, options, control, q, v, proximities, 1e-3); };
+    tick();
+    EXPECT_EQ(allocations_during(tick), 0) << posture_form_name(form);
+    EXPECT_GT(control.tau_posture.norm(), 0.0);
+  }
 }
 
 }  // namespace
