@@ -150,13 +150,16 @@ TEST(PostureTask, OffByDefaultAndNamedForms) {
 // In the controller: the posture torque joins the null-space part before the limits, so the
 // command with it differs from the command without it by a torque that moves no end effector,
 // and it is scaled with the avoidance torque when the joint bounds bind.
-TEST_F(PandaPosture, ControllerAddsItThroughTheNullSpace) {
+TEST_F(PandaPosture, ControllerAddsItThroughTheNullSpaceInEveryMode) {
   ControllerOptions options;
   options.torque_limits = model.effort_limits();
-  options.mode = AvoidanceMode::kNone;
   options.limits.velocity = model.velocity_limits();
-  for (int trial = 0; trial < 50; ++trial) {
+  const AvoidanceMode modes[] = {AvoidanceMode::kNone, AvoidanceMode::kUnprojected,
+                                 AvoidanceMode::kProjected, AvoidanceMode::kFull};
+  for (int trial = 0; trial < 60; ++trial) {
     random_state();
+    options.mode = modes[trial % 4];
+    SCOPED_TRACE(mode_name(options.mode));
     v *= 0.1;
     ControllerData without(model), with(model);
     for (ControllerData* d : {&without, &with}) {
