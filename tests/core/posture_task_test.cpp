@@ -172,7 +172,7 @@ TEST_F(PandaPosture, ControllerAddsItThroughTheNullSpaceInEveryMode) {
     options.posture.target.resize(0);
     EXPECT_TRUE(CompareMatrices(without.tau_posture, Eigen::VectorXd::Zero(7), 0.0));
     const Eigen::VectorXd expected =
-        with.limit_scale *
+        with.limit_scale * with.rate_scale *
         paper_posture_torque(with.projector, q, q_d, v, options.posture.kp, options.posture.kv);
     const Eigen::VectorXd difference = with.tau - without.tau;
     if (!with.saturated && !with.rate_limited) {
