@@ -15,6 +15,7 @@
 #include "app/sim/closed_loop.hpp"
 #include "app/sim/csv_number.hpp"
 #include "app/sim/interrupt.hpp"
+#include "app/sim/posture_recovery.hpp"
 #include "app/sim/replay_log.hpp"
 #include "collision/scene.hpp"
 #include "core/avoidance_controller.hpp"
@@ -49,6 +50,18 @@ void put_limits(nlohmann::ordered_json& doc, const RunSummary& s) {
   doc["limit_scaled_steps"] = s.limit_scaled_steps;
 }
 
+// The posture task's parameters (issue 20), always the same keys (null when off) so that
+// summary.csv's columns line up across runs with and without one.
+void put_posture(nlohmann::ordered_json& parameters, const core::PostureTaskOptions& posture) {
+  const bool on = posture.enabled();
+  const nlohmann::ordered_json off(nullptr);
+  parameters["posture"] = {
+      {"form", on ? core::posture_form_name(posture.form) : "off"},
+      {"target", on ? nlohmann::ordered_json(vector_json(posture.target)) : off},
+      {"kp", on ? nlohmann::ordered_json(posture.kp) : off},
+      {"kv", on ? nlohmann::ordered_json(posture.kv) : off}};
+}
+
 }  // namespace
 
 void write_file_atomically(const fs::path& path, const std::string& content) {
@@ -79,6 +92,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   doc["min_clearance_m"] = s.min_clearance_m;
   doc["time_in_zone_s"] = s.time_in_zone_s;
   doc["recovery_time_s"] = optional(s.recovery_time_s);
+  doc["posture_error_final_rad"] = s.posture_error_final_rad;
   doc["peak_force_N"] = s.peak_force_N;
   doc["force_impulse_Ns"] = s.force_impulse_Ns;
   doc["peak_null_torque_Nm"] = s.peak_null_torque_Nm;
@@ -125,6 +139,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   };
   if (c.projector == core::ProjectorKind::kStiffness)
     doc["parameters"]["projector_stiffness"] = matrix_json(c.projector_options.stiffness);
+  put_posture(doc["parameters"], c.posture);
   const core::TrackingTaskOptions& task = c.tracking;
   if (task.enabled()) {
     doc["parameters"]["secondary_task"] = {
@@ -281,7 +296,10 @@ class RunRecorder {
         task_(scenario.controller.tracking),
         rho0_(scenario.controller.field.rho0),
         dt_(scenario.simulation.dt),
-        limits_(scenario.model, scenario.plant_limits, scenario.simulation.dt, tau_start) {
+        limits_(scenario.model, scenario.plant_limits, scenario.simulation.dt, tau_start),
+        posture_on_(scenario.controller.posture.enabled()),
+        posture_(posture_on_ ? scenario.controller.posture.target : scenario.robot.q0,
+                 M_PI / 180.0) {
     summary_.scenario = scenario.name;
     summary_.mode = mode;
     summary_.steps = steps;
@@ -316,6 +334,8 @@ class RunRecorder {
   double zone_entered_ = 0.0, last_exit_ = 0.0;
   std::vector<double> task_time_, task_offset_, task_error_;
   LimitMonitor limits_;  // what a real arm would have stopped on
+  bool posture_on_;
+  PostureRecovery posture_;  // the return to q_d (1°)
 };
 
 const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoop& loop) {
@@ -329,6 +349,7 @@ const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoo
   }
   if (control.saturated) ++summary_.saturated_steps;
   limits_.observe(t, loop.q(), loop.v(), control.tau);
+  posture_.observe(t, loop.q());
   if (control.activation > 0.0) summary_.task_yield_time_s += dt_;
   if (control.limit_scale < 1.0) ++summary_.limit_scaled_steps;
   summary_.min_clearance_m = std::min(summary_.min_clearance_m, clearance);
@@ -404,7 +425,11 @@ RunSummary RunRecorder::finish(double wall_time_s) {
                                              task_.start_time + task_.period, summary_.duration_s);
     }
   }
-  if (!ever_in_zone_) {
+  summary_.posture_error_final_rad = posture_.final_error();
+  if (posture_on_) {
+    if (!in_zone_)
+      summary_.recovery_time_s = posture_.recovery_time(ever_in_zone_ ? last_exit_ : 0);
+  } else if (!ever_in_zone_) {
     summary_.recovery_time_s = 0.0;
   } else if (!in_zone_) {
     summary_.recovery_time_s = last_exit_ - zone_entered_;
