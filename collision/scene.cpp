@@ -37,6 +37,29 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   return gap.norm();
 }
 
+// The square of box_gap, without its square root, for tests that only need to be
+// conservative: summed in another order than box_gap's norm, it may differ from box_gap² by a
+// few units in the last place, which kFarSlack covers.
+inline double box_gap_squared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double g = std::max(std::max(a.min()[i] - b.max()[i], b.min()[i] - a.max()[i]), 0.0);
+    sum += g * g;
+  }
+  return sum;
+}
+
+// Relative slack on a squared distance: far beyond the rounding of box_gap_squared and of
+// the squared threshold (a few 1e-16), far below any distance that matters.
+constexpr double kFarSlack = 1e-12;
+
+// True when what boxes with this squared gap contain is proven farther apart than `distance`
+// (m): box_gap > distance, with the slack for rounding. Against a negative distance (a
+// penetration) any positive gap proves it; a zero gap (overlapping boxes) proves nothing.
+inline bool proven_farther(double gap_squared, double distance) {
+  return distance < 0 ? gap_squared > 0 : gap_squared > distance * distance * (1 + kFarSlack);
+}
+
 }  // namespace
 
 Scene::Scene(const core::Model& model, const std::vector<Shape>& obstacles,
@@ -64,6 +87,10 @@ SceneData::SceneData(const Scene& scene)
       nearest(static_cast<size_t>(scene.link_count())),
       link_boxes(static_cast<size_t>(scene.link_count())),
       obstacle_boxes(static_cast<size_t>(scene.obstacle_count())) {
+  evaluated.reserve(pairs.size());
+  evaluated_pair.assign(pairs.size(), 0);
+  near_obstacles.reserve(obstacle_boxes.size());
+  candidates.reserve(obstacle_boxes.size());
   for (int slot = 0; slot < scene.link_count(); ++slot) {
     nearest[slot].link = scene.link(slot);
     for (int o = 0; o < scene.obstacle_count(); ++o) {
@@ -73,6 +100,115 @@ SceneData::SceneData(const Scene& scene)
     }
   }
 }
+
+// The steps of compute_distances, with access to the scene's link geometry.
+struct SceneQuery {
+  using Poses = std::vector<Eigen::Isometry3d>;
+
+  // Forgets the pairs the last query evaluated (the others were left unevaluated) and the
+  // links' nearest obstacles.
+  static void reset(SceneData& data) {
+    for (int index : data.evaluated) {
+      LinkObstacleDistance& pair = data.pairs[index];
+      pair.computed = false;
+      pair.degenerate = false;
+      pair.distance = std::numeric_limits<double>::infinity();
+      data.evaluated_pair[index] = 0;
+    }
+    data.evaluated.clear();
+    for (LinkObstacleDistance& nearest : data.nearest) {
+      nearest.obstacle = -1;
+      nearest.computed = false;
+      nearest.distance = std::numeric_limits<double>::infinity();
+      nearest.degenerate = false;
+    }
+  }
+
+  // World boxes of every link and obstacle, and the obstacles whose box is not proven farther
+  // than `cutoff` from the box around all links. That box contains every link's box, so its
+  // gap to an obstacle's box is at most any link's (its bounds are mins and maxes of the same
+  // numbers, and the gap is monotone in them); with kFarSlack over the rounding, an obstacle
+  // left out is one the per-link test (box_gap > cutoff) skips for every link.
+  static void broadphase(const Scene& scene, SceneData& data, const Poses& link_poses_W,
+                         const Poses& obstacle_poses_W, double cutoff) {
+    Eigen::AlignedBox3d arm;
+    for (int slot = 0; slot < scene.link_count(); ++slot) {
+      const Scene::LinkGeometry& link = scene.links_[slot];
+      data.link_boxes[slot] = world_box(link.bounds, link_poses_W[link.link]);
+      arm.extend(data.link_boxes[slot]);
+    }
+    data.near_obstacles.clear();
+    for (int o = 0; o < scene.obstacle_count(); ++o) {
+      data.obstacle_boxes[o] = world_box(scene.obstacles_[o].bounds(), obstacle_poses_W[o]);
+      if (!arm.isEmpty() && !proven_farther(box_gap_squared(arm, data.obstacle_boxes[o]), cutoff))
+        data.near_obstacles.push_back(o);
+    }
+  }
+
+  // The narrow phase of one pair: the minimum over the link's elements, each later element
+  // only needing to beat the best so far. Records the pair as evaluated and offers it as the
+  // link's nearest (the lowest obstacle index on ties).
+  static void evaluate(const Scene& scene, SceneData& data, int slot, int o,
+                       const Poses& link_poses_W, const Poses& obstacle_poses_W, double cutoff,
+                       DistanceOptions narrow) {
+    const Scene::LinkGeometry& link = scene.links_[slot];
+    const Eigen::Isometry3d& X_WL = link_poses_W[link.link];
+    const int index = slot * scene.obstacle_count() + o;
+    LinkObstacleDistance& pair = data.pairs[index];
+    data.evaluated.push_back(index);
+    data.evaluated_pair[index] = 1;
+    ++data.pairs_computed;
+    for (size_t e = 0; e < link.elements.size(); ++e) {
+      narrow.cutoff = pair.distance > 0 ? std::min(cutoff, pair.distance) : cutoff;
+      const SignedDistance d = signed_distance(link.elements[e], X_WL * link.origins[e],
+                                               scene.obstacles_[o], obstacle_poses_W[o], narrow);
+      if (d.status == SignedDistance::Status::kBeyondCutoff || !(d.distance < pair.distance))
+        continue;
+      pair.computed = true;
+      pair.distance = d.distance;
+      pair.p_link_W = d.p_A_W;
+      pair.p_obstacle_W = d.p_B_W;
+      pair.normal_W = d.nhat_BA_W;
+      pair.degenerate = d.status == SignedDistance::Status::kDegenerate;
+    }
+    if (pair.degenerate) ++data.degenerate_total;
+    LinkObstacleDistance& nearest = data.nearest[slot];
+    if (pair.computed &&
+        (pair.distance < nearest.distance ||
+         (pair.distance == nearest.distance && nearest.obstacle >= 0 && o < nearest.obstacle)))
+      nearest = pair;
+  }
+
+  // Every link's nearest obstacle beyond the cutoff: the pairs the cutoff skipped, nearest box
+  // first, until a box is proven farther than the nearest distance found (a box's gap is a
+  // lower bound of the pair's distance, so the pairs left are farther; a gap equal to it is
+  // still evaluated, for the tie rule).
+  static void nearest_beyond(const Scene& scene, SceneData& data, const Poses& link_poses_W,
+                             const Poses& obstacle_poses_W, const DistanceOptions& narrow) {
+    const double unbounded = std::numeric_limits<double>::infinity();
+    for (int slot = 0; slot < scene.link_count(); ++slot) {
+      data.candidates.clear();
+      const int first = slot * scene.obstacle_count();
+      for (int o = 0; o < scene.obstacle_count(); ++o) {
+        if (data.evaluated_pair[first + o]) continue;  // within the cutoff
+        const double gap_squared = box_gap_squared(data.link_boxes[slot], data.obstacle_boxes[o]);
+        if (!proven_farther(gap_squared, data.nearest[slot].distance))
+          data.candidates.emplace_back(gap_squared, o);
+      }
+      // Nearest box first (on equal gaps the lower obstacle), taken out one at a time: the
+      // first one or two evaluated usually leave every other box farther.
+      while (!data.candidates.empty()) {
+        const auto next = std::min_element(data.candidates.begin(), data.candidates.end());
+        if (proven_farther(next->first, data.nearest[slot].distance)) break;
+        const int o = next->second;
+        *next = data.candidates.back();
+        data.candidates.pop_back();
+        evaluate(scene, data, slot, o, link_poses_W, obstacle_poses_W, unbounded, narrow);
+      }
+    }
+    std::sort(data.evaluated.begin(), data.evaluated.end());
+  }
+};
 
 void compute_distances(const Scene& scene, SceneData& data,
                        const std::vector<Eigen::Isometry3d>& link_poses_W,
@@ -88,54 +224,25 @@ void compute_distances(const Scene& scene, SceneData& data,
         std::to_string(link_poses_W.size()) + " and " + std::to_string(obstacle_poses_W.size()) +
         " (or SceneData built for another Scene)");
   }
+  SceneQuery::reset(data);
   data.pairs_computed = 0;
-  data.pairs_culled = 0;
-  // Broadphase: world boxes of every link and obstacle.
+  SceneQuery::broadphase(scene, data, link_poses_W, obstacle_poses_W, options.cutoff);
+  // Pairs within the cutoff: slot by slot, obstacles in order, so `evaluated` increases. With
+  // nearest_per_link they are computed as an infinite cutoff computes them (the result does
+  // not depend on the order in which pairs are visited).
+  const double cutoff =
+      options.nearest_per_link ? std::numeric_limits<double>::infinity() : options.cutoff;
   for (int slot = 0; slot < links; ++slot) {
-    data.link_boxes[slot] =
-        world_box(scene.links_[slot].bounds, link_poses_W[scene.links_[slot].link]);
-  }
-  for (int o = 0; o < obstacles; ++o)
-    data.obstacle_boxes[o] = world_box(scene.obstacles_[o].bounds(), obstacle_poses_W[o]);
-
-  DistanceOptions narrow = options.distance;
-  for (int slot = 0; slot < links; ++slot) {
-    const Scene::LinkGeometry& link = scene.links_[slot];
-    const Eigen::Isometry3d& X_WL = link_poses_W[link.link];
-    LinkObstacleDistance& nearest = data.nearest[slot];
-    nearest.obstacle = -1;
-    nearest.computed = false;
-    nearest.distance = std::numeric_limits<double>::infinity();
-    nearest.degenerate = false;
-    for (int o = 0; o < obstacles; ++o) {
-      LinkObstacleDistance& pair = data.pairs[slot * obstacles + o];
-      pair.computed = false;
-      pair.degenerate = false;
-      pair.distance = std::numeric_limits<double>::infinity();
-      if (box_gap(data.link_boxes[slot], data.obstacle_boxes[o]) > options.cutoff) {
-        ++data.pairs_culled;
-        continue;
-      }
-      ++data.pairs_computed;
-      // The minimum over the link's elements; each later element only needs to beat it.
-      for (size_t e = 0; e < link.elements.size(); ++e) {
-        narrow.cutoff =
-            pair.distance > 0 ? std::min(options.cutoff, pair.distance) : options.cutoff;
-        const SignedDistance d = signed_distance(link.elements[e], X_WL * link.origins[e],
-                                                 scene.obstacles_[o], obstacle_poses_W[o], narrow);
-        if (d.status == SignedDistance::Status::kBeyondCutoff || !(d.distance < pair.distance))
-          continue;
-        pair.computed = true;
-        pair.distance = d.distance;
-        pair.p_link_W = d.p_A_W;
-        pair.p_obstacle_W = d.p_B_W;
-        pair.normal_W = d.nhat_BA_W;
-        pair.degenerate = d.status == SignedDistance::Status::kDegenerate;
-      }
-      if (pair.degenerate) ++data.degenerate_total;
-      if (pair.computed && pair.distance < nearest.distance) nearest = pair;
+    for (int o : data.near_obstacles) {
+      if (box_gap(data.link_boxes[slot], data.obstacle_boxes[o]) > options.cutoff) continue;
+      SceneQuery::evaluate(scene, data, slot, o, link_poses_W, obstacle_poses_W, cutoff,
+                           options.distance);
     }
   }
+  if (options.nearest_per_link) {
+    SceneQuery::nearest_beyond(scene, data, link_poses_W, obstacle_poses_W, options.distance);
+  }
+  data.pairs_culled = links * obstacles - data.pairs_computed;
 }
 
 void check_link_meshes(const core::Model& model) {
