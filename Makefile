@@ -71,25 +71,28 @@ test-sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS) -L 'unit|scenario'
 
-# libFuzzer (clang) on the scenario reader and the URDF loader, FUZZ_SECONDS each, seeded from
-# scenarios/, tests/data/ and assets/; the corpora grow in $(FUZZ_BUILD_DIR)/corpus/ and
-# anything found is written to $(FUZZ_BUILD_DIR)/findings/ (the target fails).
+# libFuzzer (clang, AddressSanitizer), one target after the other, FUZZ_SECONDS each, one job:
+# the scenario reader on text, the sweep reader and its variants, obstacle meshes, the URDF
+# loader. Seeds are tests/fuzz/corpus/<target>/ (committed, small), dictionaries tests/fuzz/*.dict;
+# the corpora grow in $(FUZZ_BUILD_DIR)/corpus/ and anything found is written to
+# $(FUZZ_BUILD_DIR)/findings/ (the target fails). Each run ends with libFuzzer's final stats
+# (stat::average_exec_per_sec).
+FUZZ_TARGETS ?= scenario_text sweep mesh urdf
 fuzz: deps
 	CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNSQ_FUZZ=ON \
 	  -DNSQ_BUILD_TESTS=OFF $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target fuzz_scenario fuzz_urdf
-	mkdir -p $(FUZZ_BUILD_DIR)/corpus/scenario $(FUZZ_BUILD_DIR)/corpus/urdf $(FUZZ_BUILD_DIR)/findings
-	cp scenarios/*/*.yaml tests/data/scenarios/*.yaml tests/data/scenarios/bad/*.yaml \
-	  $(FUZZ_BUILD_DIR)/corpus/scenario/
-	cp assets/panda/panda.urdf tests/data/*.urdf tests/data/urdf/bad/*.urdf $(FUZZ_BUILD_DIR)/corpus/urdf/
-	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
-	  $(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
-	  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/scenario- \
-	  $(FUZZ_BUILD_DIR)/corpus/scenario
-	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
-	  $(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_urdf -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
-	  -rss_limit_mb=4096 -max_len=65536 -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/urdf- \
-	  $(FUZZ_BUILD_DIR)/corpus/urdf
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	mkdir -p $(FUZZ_BUILD_DIR)/findings
+	set -e; for t in $(FUZZ_TARGETS); do \
+	  case $$t in scenario_text|sweep) dict=yaml;; *) dict=$$t;; esac; \
+	  mkdir -p $(FUZZ_BUILD_DIR)/corpus/$$t; \
+	  cp tests/fuzz/corpus/$$t/* $(FUZZ_BUILD_DIR)/corpus/$$t/; \
+	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s"; \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	    $(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	    -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 -dict=tests/fuzz/$$dict.dict \
+	    -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/$$t- $(FUZZ_BUILD_DIR)/corpus/$$t; \
+	done
 
 # Google Benchmark suite (tests/bench), Release, five repetitions of each benchmark (their
 # median is what README "Performance" quotes), results in $(BUILD_DIR)/bench.json.

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/files/file_loaders.hpp"
 #include "app/files/limits_reader.hpp"
 #include "app/files/projector_stiffness.hpp"
 #include "app/files/yaml_reader.hpp"
@@ -200,7 +201,8 @@ SimulationSpec read_simulation(MapReader& top) {
 // no null space to avoid in), each moves some mass (or the joint-space inertia is singular: no
 // torque control), and the collision meshes load (so that a broken one fails here, not in a
 // run).
-void check_robot(const MapReader& r, const core::Model& model, const RobotSpec& robot, int ee) {
+void check_robot(const MapReader& r, const core::Model& model, const RobotSpec& robot, int ee,
+                 const FileLoaders& files) {
   const int ee_joint = model.links[ee].joint;
   const std::vector<int> none;
   const std::vector<int>& chain = ee_joint >= 0 ? model.supports[ee_joint] : none;
@@ -218,7 +220,7 @@ void check_robot(const MapReader& r, const core::Model& model, const RobotSpec& 
   const std::string missing = core::missing_mass(model);
   if (!missing.empty()) r.fail_at_key("urdf", robot.urdf + ": " + missing);
   try {
-    collision::check_link_meshes(model);
+    files.link_meshes(model);
   } catch (const collision::MeshError& e) {
     r.fail_at_key("urdf", e.what());
   }
@@ -281,7 +283,7 @@ std::map<std::string, double> read_locked(MapReader& reader) {
 
 // robot: urdf, ee, locked, q0, v0. The model is the chain to ee; the other joints are locked
 // (robot.locked or 0).
-void read_robot(MapReader& top, const fs::path& base, Scenario& s) {
+void read_robot(MapReader& top, const fs::path& base, const FileLoaders& files, Scenario& s) {
   MapReader r = section(top, "robot");
   const std::string urdf = r.text("urdf", std::string(NSQ_ASSETS_DIR) + "/panda/panda.urdf");
   s.robot.urdf = resolve(base, urdf).string();
@@ -289,7 +291,7 @@ void read_robot(MapReader& top, const fs::path& base, Scenario& s) {
   urdf_options.ee = r.text("ee", "");
   urdf_options.locked = read_locked(r);
   try {
-    s.model = core::load_urdf(s.robot.urdf, urdf_options);
+    s.model = files.urdf(s.robot.urdf, urdf_options);
   } catch (const core::ModelError& e) {
     const std::string what = e.what();
     const bool about_lock = what.find("locked joint '") != std::string::npos;
@@ -299,7 +301,7 @@ void read_robot(MapReader& top, const fs::path& base, Scenario& s) {
   const core::Model& model = s.model;
   s.robot.ee = model.links[model.last_link()].name;
   const int ee = model.link_index(s.robot.ee);
-  check_robot(r, model, s.robot, ee);
+  check_robot(r, model, s.robot, ee, files);
   s.robot.q0 = read_q0(r, model);
   s.robot.v0 = read_v0(r, model);
   s.plant_limits = read_plant_limits(r, model);
@@ -322,13 +324,14 @@ core::UrdfOptions plant_chain(const Scenario& s) {
 
 // controller.urdf (the controller's own model, default the plant's without its payload) and
 // controller.model_error / model_error_seed (its masses and inertias off by up to that share).
-void read_controller_model(MapReader& r, const fs::path& base, Scenario& s) {
+void read_controller_model(MapReader& r, const fs::path& base, const FileLoaders& files,
+                           Scenario& s) {
   const YAML::Node urdf = r.take("urdf");
   if (urdf.IsDefined()) {
     if (!urdf.IsScalar()) r.fail(urdf, "urdf", "expected a path, got " + describe(urdf));
     const std::string path = resolve(base, urdf.Scalar()).string();
     try {
-      s.controller_model = core::load_urdf(path, plant_chain(s));
+      s.controller_model = files.urdf(path, plant_chain(s));
     } catch (const core::ModelError& e) {
       r.fail(urdf, "urdf", e.what());
     }
@@ -363,7 +366,8 @@ void read_controller_model(MapReader& r, const fs::path& base, Scenario& s) {
 // null_damping, null_inertia_damping, cancel_bias, torque_limits (default: the URDF's effort
 // limits), limits, urdf, model_error, model_error_seed. Gains beyond what a 1 kHz loop can
 // realise (stiffness 1e6 1/s², damping 1e4 1/s) make the physics meaningless: refused.
-core::ControllerOptions read_controller(MapReader& top, const fs::path& base, Scenario& s) {
+core::ControllerOptions read_controller(MapReader& top, const fs::path& base,
+                                        const FileLoaders& files, Scenario& s) {
   const core::Model& model = s.model;
   MapReader r = section(top, "controller");
   core::ControllerOptions c;
@@ -396,7 +400,7 @@ core::ControllerOptions read_controller(MapReader& top, const fs::path& base, Sc
     }
   }
   c.limits = read_controller_limits(r, s.plant_limits, s.simulation.dt);
-  read_controller_model(r, base, s);
+  read_controller_model(r, base, files, s);
   r.finish();
   return c;
 }
@@ -498,7 +502,7 @@ void read_secondary_task(MapReader& top, Scenario& s) {
 
 // One obstacle: name, mesh, scale, convex, pose, motion. `names` holds the earlier obstacles'.
 ObstacleSpec read_obstacle(MapReader& r, size_t index, const fs::path& base,
-                           std::set<std::string>& names) {
+                           const FileLoaders& files, std::set<std::string>& names) {
   ObstacleSpec o;
   o.name = r.text("name", "obstacle" + std::to_string(index));
   if (!names.insert(o.name).second) {
@@ -520,7 +524,7 @@ ObstacleSpec read_obstacle(MapReader& r, size_t index, const fs::path& base,
   try {
     collision::MeshLoadOptions options;
     options.scale = o.scale;
-    o.mesh = collision::load_mesh(o.mesh_path, options);
+    o.mesh = files.mesh(o.mesh_path, options);
   } catch (const collision::MeshError& e) {
     r.fail_at_key("mesh", e.what());
   }
@@ -529,7 +533,8 @@ ObstacleSpec read_obstacle(MapReader& r, size_t index, const fs::path& base,
 }
 
 // obstacles (optional): a list of at most kMaxObstacles, names unique.
-std::vector<ObstacleSpec> read_obstacles(MapReader& top, const fs::path& base) {
+std::vector<ObstacleSpec> read_obstacles(MapReader& top, const fs::path& base,
+                                         const FileLoaders& files) {
   std::vector<ObstacleSpec> obstacles;
   const YAML::Node node = top.take("obstacles");
   if (!node.IsDefined()) return obstacles;
@@ -544,7 +549,7 @@ std::vector<ObstacleSpec> read_obstacles(MapReader& top, const fs::path& base) {
   std::set<std::string> names;
   for (size_t i = 0; i < node.size(); ++i) {
     MapReader r(top.file(), node[i], "obstacles[" + std::to_string(i) + "]");
-    obstacles.push_back(read_obstacle(r, i, base, names));
+    obstacles.push_back(read_obstacle(r, i, base, files, names));
   }
   return obstacles;
 }
@@ -612,9 +617,9 @@ Eigen::Vector3d ObstacleMotion::position(double t, const Eigen::Vector3d& initia
   return initial;
 }
 
-Scenario load_scenario(const std::filesystem::path& path) {
+Scenario parse_scenario(const std::string& content, const std::filesystem::path& path,
+                        const FileLoaders& files) {
   const std::string file = path.string();
-  const std::string content = yaml::read_small_file(path, "scenario", kMaxScenarioBytes);
   const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
   const fs::path base = fs::absolute(path).parent_path();
 
@@ -628,14 +633,22 @@ Scenario load_scenario(const std::filesystem::path& path) {
   // The sections in the order their checks depend on each other: the simulation's durations
   // bound the motions and the task's start, the robot's links are what the rest names.
   s.simulation = read_simulation(top);
-  read_robot(top, base, s);
-  s.controller = read_controller(top, base, s);
+  read_robot(top, base, files, s);
+  s.controller = read_controller(top, base, files, s);
   read_avoidance(top, s);
   read_secondary_task(top, s);
-  s.obstacles = read_obstacles(top, base);
+  s.obstacles = read_obstacles(top, base, files);
   s.expect = read_expectations(top, s.avoidance.modes);
   top.finish();
   return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& path, const FileLoaders& files) {
+  return parse_scenario(yaml::read_small_file(path, "scenario", kMaxScenarioBytes), path, files);
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  return load_scenario(path, FileLoaders{});
 }
 
 }  // namespace nsq::app

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/files/file_loaders.hpp"
 #include "app/files/yaml_reader.hpp"
 #include "app/report/json_util.hpp"
 #include "collision/mesh.hpp"
@@ -149,7 +150,7 @@ SweepValue vector_value(const MapReader& r, const YAML::Node& item, const std::s
 
 // A mesh parameter: one mesh file or a list of them, each loaded at the obstacle's scale.
 void read_mesh_range(MapReader& r, const YAML::Node& node, const Sweep& sweep,
-                     const fs::path& base_dir, SweepRange& range) {
+                     const fs::path& base_dir, const FileLoaders& files, SweepRange& range) {
   const std::string key = parameter_key(range.parameter);
   const auto one = [&](const YAML::Node& item) {
     if (!item.IsScalar()) r.fail(item, key, "expected a mesh file, got " + describe(item));
@@ -159,7 +160,7 @@ void read_mesh_range(MapReader& r, const YAML::Node& node, const Sweep& sweep,
     collision::MeshLoadOptions options;
     options.scale = sweep.base.obstacles[sweep.obstacle].scale;
     try {
-      collision::load_mesh(v.path, options);
+      files.mesh(v.path, options);
     } catch (const collision::MeshError& e) {
       r.fail(item, key, e.what());
     }
@@ -248,12 +249,12 @@ void read_number_range(MapReader& r, const YAML::Node& node, const Sweep& sweep,
 }
 
 SweepRange read_range(MapReader& r, const YAML::Node& node, SweepParameter p, const Sweep& sweep,
-                      const fs::path& base_dir) {
+                      const fs::path& base_dir, const FileLoaders& files) {
   SweepRange range;
   range.parameter = p;
   range.line = node.Mark().line + 1;
   if (p == SweepParameter::kMesh) {
-    read_mesh_range(r, node, sweep, base_dir, range);
+    read_mesh_range(r, node, sweep, base_dir, files, range);
   } else if (p == SweepParameter::kLink) {
     read_link_range(r, node, sweep, range);
   } else if (!is_number_parameter(p)) {
@@ -343,7 +344,7 @@ void check_parameter(const MapReader& p, const YAML::Node& node, SweepParameter 
 
 // parameters (required): at least one, a grid of at most kMaxVariants variants.
 void read_parameters(MapReader& top, Sweep& sweep, const std::string& base_file,
-                     const fs::path& base_dir) {
+                     const fs::path& base_dir, const FileLoaders& files) {
   const YAML::Node parameters = top.take("parameters");
   if (!parameters.IsDefined()) top.fail_at_key("parameters", "required: what the sweep varies");
   MapReader p(top.file(), parameters, "parameters");
@@ -351,7 +352,7 @@ void read_parameters(MapReader& top, Sweep& sweep, const std::string& base_file,
     const YAML::Node node = p.take(parameter_key(parameter));
     if (!node.IsDefined()) continue;
     check_parameter(p, node, parameter, sweep, base_file);
-    sweep.ranges.push_back(read_range(p, node, parameter, sweep, base_dir));
+    sweep.ranges.push_back(read_range(p, node, parameter, sweep, base_dir, files));
   }
   p.finish();
   if (sweep.ranges.empty()) {
@@ -425,13 +426,14 @@ ObstacleChange apply_point(const Sweep& sweep, const std::vector<SweepValue>& po
 
 // The obstacle's mesh and motion after `change`: an approach replaces the motion by a straight
 // line towards its target; otherwise an offset shifts the path and a speed rescales it.
-void change_obstacle(const ObstacleChange& change, const Scenario& s, ObstacleSpec& o) {
+void change_obstacle(const ObstacleChange& change, const Scenario& s, const FileLoaders& files,
+                     ObstacleSpec& o) {
   if (change.mesh || change.size) {
     if (change.mesh) o.mesh_path = *change.mesh;
     if (change.size) o.scale *= *change.size;
     collision::MeshLoadOptions options;
     options.scale = o.scale;
-    o.mesh = collision::load_mesh(o.mesh_path, options);
+    o.mesh = files.mesh(o.mesh_path, options);
   }
   if (const std::optional<SweepApproach>& approach = change.approach) {
     const Eigen::Vector3d d = direction_from(approach->azimuth_deg, approach->elevation_deg);
@@ -496,8 +498,11 @@ const char* parameter_key(SweepParameter parameter) {
 }
 
 Sweep load_sweep(const fs::path& path) {
+  return parse_sweep(yaml::read_small_file(path, "sweep", kMaxSweepBytes), path, FileLoaders{});
+}
+
+Sweep parse_sweep(const std::string& content, const fs::path& path, const FileLoaders& files) {
   const std::string file = path.string();
-  const std::string content = yaml::read_small_file(path, "sweep", kMaxSweepBytes);
   const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
   const fs::path base_dir = fs::absolute(path).parent_path();
 
@@ -512,7 +517,7 @@ Sweep load_sweep(const fs::path& path) {
   if (!top.has("scenario")) top.fail_at_key("scenario", "required: the base scenario file");
   const std::string base_file = resolve(base_dir, top.text("scenario", "")).string();
   try {
-    sweep.base = load_scenario(base_file);
+    sweep.base = load_scenario(base_file, files);
   } catch (const ScenarioError& e) {
     top.fail_at_key("scenario", e.what());
   }
@@ -537,7 +542,7 @@ Sweep load_sweep(const fs::path& path) {
   }
   sweep.approach = read_approach(top, base, base_file);
   read_sample(top, sweep);
-  read_parameters(top, sweep, base_file, base_dir);
+  read_parameters(top, sweep, base_file, base_dir, files);
   top.finish();
   return sweep;
 }
@@ -587,6 +592,11 @@ std::vector<std::vector<SweepValue>> sweep_points(const Sweep& sweep) {
 }
 
 Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index) {
+  return sweep_variant(sweep, point, index, FileLoaders{});
+}
+
+Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index,
+                       const FileLoaders& files) {
   Scenario s = sweep.base;
   const size_t total = sweep_size(sweep);
   const int width = std::max<int>(4, static_cast<int>(std::to_string(total - 1).size()));
@@ -598,7 +608,7 @@ Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point,
   if (sweep.priority) s.controller.priority.priority = *sweep.priority;
   const ObstacleChange change = apply_point(sweep, point, s);
   if (!s.obstacles.empty())
-    change_obstacle(change, s, s.obstacles[static_cast<size_t>(sweep.obstacle)]);
+    change_obstacle(change, s, files, s.obstacles[static_cast<size_t>(sweep.obstacle)]);
   return s;
 }
 

@@ -1,11 +1,12 @@
 // Hostile input through the real `nsq` binary: every malformed scenario, URDF and mesh file
-// must make `nsq validate`, `nsq run` and `nsq inspect` exit non-zero within 10 s, by exit()
+// must make `nsq validate`, `nsq run` and `nsq inspect` exit non-zero within 60 s, by exit()
 // and not by a signal, with a message naming the offending file, and leave nothing under the
 // output folder. The frozen cases live in tests/data/{scenarios,urdf,mesh}/bad/ (a first-line
 // `expect:` comment, where present, is a part of the message); the cases too large or too
 // regular to keep as files are generated here.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -21,13 +22,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kTimeLimit = 10.0;  // s, per command
+// s, per command: each takes well under a second alone, but ctest -j and other sessions on a
+// two-core machine have stretched one past 10 s.
+constexpr double kTimeLimit = 60.0;
 
 class HostileInput : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) / (std::string("nsq_hostile_") + info->name());
+    // The process id keeps two runs of the suite (two build folders) out of each other's way.
+    dir_ = fs::path(::testing::TempDir()) /
+           (std::string("nsq_hostile_") + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -1,0 +1,62 @@
+// libFuzzer target: an obstacle mesh as a run uses it. The first byte picks the file's format
+// (o: OBJ, s: STL, p: PLY, f: OFF, d: COLLADA; another byte: its value modulo five), the rest
+// is the file, written to a private folder; collision::load_mesh reads it through assimp and
+// checks it, then a mesh of at most kMaxGeometryTriangles becomes collision geometry (its hull
+// when convex, else the convex decomposition) as the scene builds it. Inputs over kMaxBytes
+// are skipped, so that none takes seconds. Every input must load and build or fail with a
+// MeshError; any other exception, a crash, a hang or a sanitizer report is a finding.
+
+#include <unistd.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "collision/geometry.hpp"
+#include "collision/mesh.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr size_t kMaxBytes = 64 * 1024;
+constexpr size_t kMaxGeometryTriangles = 400;
+
+// The file for the input's format, in a folder of this process's own.
+fs::path input_file(uint8_t selector) {
+  static const fs::path folder = [] {
+    const fs::path path = fs::temp_directory_path() / ("nsq_fuzz_mesh_" + std::to_string(getpid()));
+    fs::create_directories(path);
+    return path;
+  }();
+  static const std::array<std::pair<char, const char*>, 5> kFormats{
+      {{'o', "obj"}, {'s', "stl"}, {'p', "ply"}, {'f', "off"}, {'d', "dae"}}};
+  for (const auto& [letter, extension] : kFormats) {
+    if (selector == letter) return folder / (std::string("input.") + extension);
+  }
+  return folder / (std::string("input.") + kFormats[selector % kFormats.size()].second);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0 || size > kMaxBytes) return 0;
+  const fs::path file = input_file(data[0]);
+  {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+  }
+  try {
+    nsq::collision::TriangleMesh mesh = nsq::collision::load_mesh(file);
+    if (mesh.triangles.size() <= kMaxGeometryTriangles) {
+      const nsq::collision::Geometry geometry(nsq::collision::Shape::from_mesh(std::move(mesh)));
+      if (geometry.part_count() < 1) __builtin_trap();
+    }
+  } catch (const nsq::collision::MeshError&) {
+    // The expected outcome for a malformed file.
+  }
+  return 0;
+}
