@@ -6,7 +6,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "core/notes.hpp"
 
@@ -70,6 +74,35 @@ void drop_unused_vertices(TriangleMesh& mesh) {
   mesh.vertices.swap(kept);
 }
 
+// assimp 5.2's PLY reader never returns on a file whose header has no line starting with the
+// word end_header (found by tests/fuzz/fuzz_mesh: tests/data/mesh/bad/ply_no_end_header.ply and
+// ply_end_header_glued.ply): such a file is refused before assimp sees it. A file is taken as
+// PLY by its extension or by its first bytes.
+void check_ply_header(const fs::path& path, const std::string& source) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::ifstream in(path, std::ios::binary);
+  std::string start(64, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<size_t>(in.gcount()));
+  std::string lower = start;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const size_t first = lower.find_first_not_of(" \t\r\n");
+  const bool magic = first != std::string::npos && lower.compare(first, 3, "ply") == 0;
+  if (extension != ".ply" && !magic) return;
+  std::istringstream lines(
+      start + std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string word;
+    if (words >> word && word == "end_header") return;
+  }
+  throw MeshError(source + ": a PLY file whose header has no end_header line");
+}
+
 }  // namespace
 
 Eigen::Vector3d TriangleMesh::min_corner() const {
@@ -130,6 +163,8 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
   if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
     throw fail("the scale must be finite and > 0 on every axis");
   }
+
+  check_ply_header(path, source);
 
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.

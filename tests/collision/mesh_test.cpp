@@ -148,6 +148,28 @@ TEST(MeshErrors, NonFiniteVertexIsRejected) {
   EXPECT_FALSE(message.empty());
 }
 
+// Found by fuzz_mesh: assimp 5.2's PLY reader looped for ever on a header with no end_header
+// line (tests/data/mesh/bad/ply_no_end_header.ply, ply_end_header_glued.ply); the loader now
+// refuses it first, whatever the file's extension, and still reads a PLY file whose header ends.
+TEST(MeshErrors, PlyHeaderWithoutEndIsRefused) {
+  const std::string frozen = source_path("tests/data/mesh/bad/ply_no_end_header.ply");
+  const std::string message = error_of(frozen);
+  EXPECT_NE(message.find(frozen), std::string::npos) << message;
+  EXPECT_NE(message.find("no end_header"), std::string::npos) << message;
+  const std::string glued = source_path("tests/data/mesh/bad/ply_end_header_glued.ply");
+  EXPECT_NE(error_of(glued).find("no end_header"), std::string::npos) << error_of(glued);
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  TempFile unnamed("no_end.bin", header + body);
+  EXPECT_NE(error_of(unnamed.path()).find("no end_header"), std::string::npos);
+  TempFile good("tetra.ply", header + "end_header\n" + body);
+  const TriangleMesh tetra = load_mesh(good.path());
+  EXPECT_EQ(tetra.triangles.size(), 4u);
+  EXPECT_NEAR(tetra.volume(), 1.0 / 6.0, 1e-9);
+}
+
 TEST(MeshErrors, OversizedFileIsRefused) {
   MeshLoadOptions options;
   options.max_file_bytes = 100;

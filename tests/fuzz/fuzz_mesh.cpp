@@ -1,10 +1,11 @@
 // libFuzzer target: an obstacle mesh as a run uses it. The first byte picks the file's format
-// (o: OBJ, s: STL, p: PLY, f: OFF, d: COLLADA; another byte: its value modulo five), the rest
-// is the file, written to a private folder; collision::load_mesh reads it through assimp and
-// checks it, then a mesh of at most kMaxGeometryTriangles becomes collision geometry (its hull
-// when convex, else the convex decomposition) as the scene builds it. Inputs over kMaxBytes
-// are skipped, so that none takes seconds. Every input must load and build or fail with a
-// MeshError; any other exception, a crash, a hang or a sanitizer report is a finding.
+// (o: OBJ, s: STL, p: PLY, f: OFF, d: COLLADA, b: an unknown extension, which assimp reads by
+// content; another byte: its value modulo six), the rest is the file, written to a private
+// folder; collision::load_mesh reads it through assimp and checks it, then a mesh of at most
+// kMaxGeometryTriangles becomes collision geometry (its hull when convex, else the convex
+// decomposition) as the scene builds it. Inputs over kMaxBytes are skipped, so that none takes
+// seconds. Every input must load and build or fail with a MeshError; any other exception, a
+// crash, a hang or a sanitizer report is a finding.
 
 #include <unistd.h>
 
@@ -32,8 +33,8 @@ fs::path input_file(uint8_t selector) {
     fs::create_directories(path);
     return path;
   }();
-  static const std::array<std::pair<char, const char*>, 5> kFormats{
-      {{'o', "obj"}, {'s', "stl"}, {'p', "ply"}, {'f', "off"}, {'d', "dae"}}};
+  static const std::array<std::pair<char, const char*>, 6> kFormats{
+      {{'o', "obj"}, {'s', "stl"}, {'p', "ply"}, {'f', "off"}, {'d', "dae"}, {'b', "bin"}}};
   for (const auto& [letter, extension] : kFormats) {
     if (selector == letter) return folder / (std::string("input.") + extension);
   }
