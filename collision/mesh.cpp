@@ -17,6 +17,32 @@
 namespace nsq::collision {
 namespace {
 
+// An internal check of assimp's that a file broke (ai_assert).
+class AssimpAssertion : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace
+}  // namespace nsq::collision
+
+// Debian's assimp 5.2 is built with its internal checks on (ASSIMP_BUILD_DEBUG), and the
+// library's handler for a failed one aborts the process: a malformed PLY face list trips one in
+// the triangulation step (found by tests/fuzz/fuzz_mesh: tests/data/mesh/bad/
+// ply_face_list_assert.ply). This definition takes the library's place (the program's own
+// symbol is the one the dynamic linker binds) and throws instead, so that load_mesh refuses
+// the file like any other it cannot read.
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  throw nsq::collision::AssimpAssertion(std::string("assimp's check '") + expression +
+                                        "' failed (" + file + ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
+
+namespace nsq::collision {
+namespace {
+
 namespace fs = std::filesystem;
 
 // Collects the meshes of the node tree; vertices are transformed by the node's world matrix.
@@ -168,9 +194,13 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
 
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.
-  const aiScene* scene =
-      importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                    aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                          aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  } catch (const AssimpAssertion& e) {
+    throw fail(std::string("cannot be read as a mesh: ") + e.what());
+  }
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw fail(std::string("cannot be read as a mesh: ") + importer.GetErrorString());
   }

@@ -170,6 +170,19 @@ TEST(MeshErrors, PlyHeaderWithoutEndIsRefused) {
   EXPECT_NEAR(tetra.volume(), 1.0 / 6.0, 1e-9);
 }
 
+// Found by fuzz_mesh: a PLY face list that trips an internal check of assimp's (ai_assert in its
+// triangulation), whose handler aborted the process; the check now throws and the file is
+// refused (collision/mesh.cpp replaces the handler). A leak inside assimp's PLY reader on a
+// malformed body, also found by fuzz_mesh, is assimp's own (tests/lsan.supp); the file fails.
+TEST(MeshErrors, AssimpInternalCheckIsAnError) {
+  const std::string frozen = source_path("tests/data/mesh/bad/ply_face_list_assert.ply");
+  const std::string message = error_of(frozen);
+  EXPECT_NE(message.find(frozen), std::string::npos) << message;
+  EXPECT_NE(message.find("assimp's check"), std::string::npos) << message;
+  const std::string leak = source_path("tests/data/mesh/bad/ply_binary_in_ascii_body_leak.ply");
+  EXPECT_NE(error_of(leak).find(leak), std::string::npos);
+}
+
 TEST(MeshErrors, OversizedFileIsRefused) {
   MeshLoadOptions options;
   options.max_file_bytes = 100;
