@@ -1,11 +1,11 @@
 // libFuzzer target: an obstacle mesh as a run uses it. The first byte picks the file's format
 // (o: OBJ, s: STL, p: PLY, f: OFF, d: COLLADA, b: an unknown extension, which assimp reads by
 // content; another byte: its value modulo six), the rest is the file, written to a private
-// folder; collision::load_mesh reads it through assimp and checks it, then a mesh of at most
-// kMaxGeometryTriangles becomes collision geometry (its hull when convex, else the convex
-// decomposition) as the scene builds it. Inputs over kMaxBytes are skipped, so that none takes
-// seconds. Every input must load and build or fail with a MeshError; any other exception, a
-// crash, a hang or a sanitizer report is a finding.
+// folder; collision::load_mesh reads it through assimp and checks it, then a small mesh becomes
+// collision geometry (its hull when convex, else the convex decomposition) as the scene builds
+// it. Inputs over kMaxBytes are skipped, so that none takes seconds. Every input must load and
+// build or fail with a MeshError; any other exception, a crash, a hang or a sanitizer report is
+// a finding.
 
 #include <unistd.h>
 
@@ -24,7 +24,13 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr size_t kMaxBytes = 64 * 1024;
-constexpr size_t kMaxGeometryTriangles = 400;
+// Collision geometry is built for a convex mesh of at most kMaxHullTriangles (its hull) and a
+// non-convex one of at most kMaxDecompositionTriangles (the convex decomposition, whose cost
+// grows much faster with the count), split into at most kMaxParts parts (a run allows 128: a
+// mutated 52-triangle rock then took over a second here).
+constexpr size_t kMaxHullTriangles = 400;
+constexpr size_t kMaxDecompositionTriangles = 64;
+constexpr int kMaxParts = 8;
 
 // The file for the input's format, in a folder of this process's own.
 fs::path input_file(uint8_t selector) {
@@ -52,8 +58,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   try {
     nsq::collision::TriangleMesh mesh = nsq::collision::load_mesh(file);
-    if (mesh.triangles.size() <= kMaxGeometryTriangles) {
-      const nsq::collision::Geometry geometry(nsq::collision::Shape::from_mesh(std::move(mesh)));
+    const size_t count = mesh.triangles.size();
+    const bool convex = count <= kMaxHullTriangles && nsq::collision::is_convex(mesh);
+    if (convex || count <= kMaxDecompositionTriangles) {
+      nsq::collision::GeometryOptions options;
+      options.decomposition.max_parts = kMaxParts;
+      const nsq::collision::Geometry geometry(nsq::collision::Shape::from_mesh(std::move(mesh)),
+                                              options);
       if (geometry.part_count() < 1) __builtin_trap();
     }
   } catch (const nsq::collision::MeshError&) {
