@@ -100,24 +100,32 @@ void drop_unused_vertices(TriangleMesh& mesh) {
   mesh.vertices.swap(kept);
 }
 
-// assimp 5.2's PLY reader never returns on a file whose header has no line starting with the
-// word end_header (found by tests/fuzz/fuzz_mesh: tests/data/mesh/bad/ply_no_end_header.ply and
-// ply_end_header_glued.ply): such a file is refused before assimp sees it. A file is taken as
-// PLY by its extension or by its first bytes.
-void check_ply_header(const fs::path& path, const std::string& source) {
+// Files assimp 5.2 (Debian 12) does not survive, refused before it sees them; each was found by
+// tests/fuzz/fuzz_mesh and is frozen in tests/data/mesh/bad/. A format is known by the file's
+// extension or, as assimp itself does for an unknown extension, by its first bytes.
+// - COLLADA: a letter in a <p> index list makes the reader loop for ever (collada_p_letter.dae),
+//   and a polylist without its <vcount> crashes it; no shipped mesh is COLLADA, so none is read.
+// - PLY: the reader never returns on a header with no line starting with the word end_header
+//   (ply_no_end_header.ply, ply_end_header_glued.ply).
+void refuse_formats_assimp_fails_on(const fs::path& path, const std::string& source) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   std::ifstream in(path, std::ios::binary);
-  std::string start(64, '\0');
+  std::string start(256, '\0');
   in.read(start.data(), static_cast<std::streamsize>(start.size()));
   start.resize(static_cast<size_t>(in.gcount()));
   std::string lower = start;
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".dae" || extension == ".zae" || lower.find("<collada") != std::string::npos) {
+    throw MeshError(source +
+                    ": COLLADA files are not read (assimp 5.2's reader hangs or crashes on "
+                    "malformed ones): convert it to OBJ, STL or PLY");
+  }
   const size_t first = lower.find_first_not_of(" \t\r\n");
-  const bool magic = first != std::string::npos && lower.compare(first, 3, "ply") == 0;
-  if (extension != ".ply" && !magic) return;
+  const bool ply_magic = first != std::string::npos && lower.compare(first, 3, "ply") == 0;
+  if (extension != ".ply" && !ply_magic) return;
   std::istringstream lines(
       start + std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
   std::string line;
@@ -190,7 +198,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
     throw fail("the scale must be finite and > 0 on every axis");
   }
 
-  check_ply_header(path, source);
+  refuse_formats_assimp_fails_on(path, source);
 
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.

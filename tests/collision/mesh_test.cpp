@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "collision/mesh.hpp"
 #include "test_support.hpp"
@@ -181,6 +182,19 @@ TEST(MeshErrors, AssimpInternalCheckIsAnError) {
   EXPECT_NE(message.find("assimp's check"), std::string::npos) << message;
   const std::string leak = source_path("tests/data/mesh/bad/ply_binary_in_ascii_body_leak.ply");
   EXPECT_NE(error_of(leak).find(leak), std::string::npos);
+}
+
+// Found by fuzz_mesh: a letter in a COLLADA <p> index list made assimp 5.2's reader loop for ever
+// (tests/data/mesh/bad/collada_p_letter.dae); COLLADA is refused, by extension or by content.
+TEST(MeshErrors, ColladaIsRefused) {
+  const std::string frozen = source_path("tests/data/mesh/bad/collada_p_letter.dae");
+  const std::string message = error_of(frozen);
+  EXPECT_NE(message.find(frozen), std::string::npos) << message;
+  EXPECT_NE(message.find("COLLADA files are not read"), std::string::npos) << message;
+  std::ifstream in(frozen, std::ios::binary);
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  TempFile unnamed("collada.bin", content);
+  EXPECT_NE(error_of(unnamed.path()).find("COLLADA files are not read"), std::string::npos);
 }
 
 TEST(MeshErrors, OversizedFileIsRefused) {

@@ -1,0 +1,45 @@
+#!/bin/sh
+# Runs the fuzz targets one after the other (one job each): `make fuzz` calls it as
+#   tests/fuzz/run.sh BUILD_DIR SECONDS TARGET...
+# Each target starts from its committed seeds (tests/fuzz/corpus/TARGET/) and the corpus it grew
+# before (BUILD_DIR/corpus/TARGET/), with its dictionary, for SECONDS; anything found is written
+# to BUILD_DIR/findings/ and makes the script fail. mesh is fuzzed by fuzz_mesh_fast (no ASan:
+# see tests/fuzz/CMakeLists.txt); the inputs it found this time, reduced to those that add
+# coverage, then run once each through fuzz_mesh, under ASan.
+set -eu
+build=$1
+seconds=$2
+shift 2
+fuzz=$build/tests/fuzz
+root=$(cd "$(dirname "$0")/../.." && pwd)
+export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp"
+mkdir -p "$build/findings"
+for target in "$@"; do
+  case $target in
+    scenario_text | sweep) dict=yaml ;;
+    *) dict=$target ;;
+  esac
+  corpus=$build/corpus/$target
+  fresh=$build/corpus/$target.new
+  rm -rf "$fresh"
+  mkdir -p "$corpus" "$fresh"
+  cp "$root/tests/fuzz/corpus/$target/"* "$corpus/"
+  binary=$fuzz/fuzz_$target
+  [ "$target" = mesh ] && binary=$fuzz/fuzz_mesh_fast
+  echo "== $(basename "$binary") for $seconds s"
+  "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
+    -print_final_stats=1 -dict="$root/tests/fuzz/$dict.dict" \
+    -artifact_prefix="$build/findings/$target-" "$fresh" "$corpus"
+  if [ "$target" = mesh ]; then
+    reduced=$build/corpus/mesh.reduced
+    rm -rf "$reduced"
+    mkdir -p "$reduced"
+    "$fuzz/fuzz_mesh_fast" -merge=1 -max_len=65536 "$reduced" "$fresh" 2>/dev/null
+    echo "== fuzz_mesh (ASan) on the $(ls "$reduced" | wc -l) new inputs that add coverage"
+    "$fuzz/fuzz_mesh" -runs=0 -timeout=30 -rss_limit_mb=4096 -max_len=65536 \
+      -artifact_prefix="$build/findings/mesh-asan-" "$reduced"
+    rm -rf "$reduced"
+  fi
+  find "$fresh" -type f -exec mv {} "$corpus/" \;
+  rm -rf "$fresh"
+done
