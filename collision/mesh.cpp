@@ -1,5 +1,7 @@
 #include "collision/mesh.hpp"
 
+#include "collision/mesh_file.hpp"
+
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -181,7 +183,7 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
   return convexity_defect(mesh) <= relative_tolerance * diagonal;
 }
 
-TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
   const std::string source = path.string();
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
   std::error_code error;
@@ -194,10 +196,6 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
     throw fail("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
                std::to_string(options.max_file_bytes));
   }
-  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
-    throw fail("the scale must be finite and > 0 on every axis");
-  }
-
   refuse_formats_assimp_fails_on(path, source);
 
   Assimp::Importer importer;
@@ -217,7 +215,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
   mesh.source = source;
   int non_triangles = 0, bad_indices = 0;
   try {
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale, mesh, non_triangles,
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), Eigen::Vector3d::Ones(), mesh, non_triangles,
             bad_indices);
   } catch (const MeshError& e) {
     throw fail(e.what());
@@ -243,7 +241,16 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
                " triangles, more than the limit of " + std::to_string(options.max_triangles) +
                ": simplify it (a collision mesh needs hundreds)");
   }
-  for (const Eigen::Vector3d& v : mesh.vertices) {
+  return mesh;
+}
+
+TriangleMesh scale_mesh(TriangleMesh mesh, const Eigen::Vector3d& scale) {
+  const auto fail = [&](const std::string& what) { return MeshError(mesh.source + ": " + what); };
+  if (!scale.allFinite() || !(scale.array() > 0).all()) {
+    throw fail("the scale must be finite and > 0 on every axis");
+  }
+  for (Eigen::Vector3d& v : mesh.vertices) {
+    v = scale.cwiseProduct(v);
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }
 
@@ -267,6 +274,13 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
     throw fail("degenerate: the mesh is flat (no extent along some axis)");
   }
   return mesh;
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
+    throw MeshError(path.string() + ": the scale must be finite and > 0 on every axis");
+  }
+  return scale_mesh(read_unscaled_mesh(path, options), options.scale);
 }
 
 }  // namespace nsq::collision

@@ -1,7 +1,9 @@
 #include "remembered_files.hpp"
 
 #include <sstream>
+
 #include <utility>
+#include "collision/mesh_file.hpp"
 
 namespace nsq::fuzz {
 namespace {
@@ -43,12 +45,10 @@ std::string urdf_key(const std::filesystem::path& path, const core::UrdfOptions&
   return key.str();
 }
 
+// What read_unscaled_mesh reads of the options (the scale is applied after it).
 std::string mesh_key(const std::filesystem::path& path, const collision::MeshLoadOptions& o) {
-  std::ostringstream key = key_stream();
-  key << path.string() << '\n'
-      << o.scale.x() << ' ' << o.scale.y() << ' ' << o.scale.z() << ' ' << o.max_file_bytes << ' '
-      << o.max_triangles;
-  return key.str();
+  return path.string() + '\n' + std::to_string(o.max_file_bytes) + ' ' +
+         std::to_string(o.max_triangles);
 }
 
 // What check_link_meshes reads of a model: each collision mesh's path and scale.
@@ -75,8 +75,14 @@ app::FileLoaders RememberedFiles::loaders() {
   };
   files.mesh = [this](const std::filesystem::path& path,
                       const collision::MeshLoadOptions& options) {
-    return recall_kept<collision::MeshError>(meshes_, mesh_key(path, options),
-                                             [&] { return collision::load_mesh(path, options); });
+    // As load_mesh: the scale checked first, then the file read (kept unscaled), then scaled.
+    if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
+      return collision::load_mesh(path, options);  // throws the scale's error
+    }
+    return collision::scale_mesh(recall_kept<collision::MeshError>(
+                                     meshes_, mesh_key(path, options),
+                                     [&] { return collision::read_unscaled_mesh(path, options); }),
+                                 options.scale);
   };
   files.link_meshes = [this](const core::Model& model) {
     recall_kept<collision::MeshError>(link_meshes_, link_meshes_key(model), [&] {

@@ -2,8 +2,10 @@
 // File loaders for the fuzz targets that load each file once per process: the result of a
 // load (the model, the mesh, or the error's message) is kept under a key made of the path and
 // every option the loader takes, so that an input naming the Panda costs a lookup and a copy
-// instead of urdfdom and assimp under AddressSanitizer. The files do not change while a
-// fuzzer runs (the inputs are the scenario and sweep texts), so a kept result is the result.
+// instead of urdfdom and assimp under AddressSanitizer. A mesh is kept as read, before its scale
+// (collision/mesh_file.hpp), so that an input changing an obstacle's scale costs no new read. The
+// files do not change while a fuzzer runs (the inputs are the scenario and sweep texts), so a kept
+// result is the result.
 
 #include <map>
 #include <optional>

@@ -13,6 +13,11 @@ shift 2
 fuzz=$build/tests/fuzz
 root=$(cd "$(dirname "$0")/../.." && pwd)
 export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp"
+# ASan's defaults hold 256 MiB of freed memory back (so that every allocation touches fresh
+# pages) and fill the first 4 KiB of each allocation; with a 16 MiB quarantine and no fill the
+# readers' targets run about twice as fast here. A use after free is still caught while the
+# freed block is among the last 16 MiB freed (one input's worth many times over).
+export ASAN_OPTIONS="quarantine_size_mb=16:max_malloc_fill_size=0"
 mkdir -p "$build/findings"
 for target in "$@"; do
   case $target in
