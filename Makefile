@@ -73,26 +73,17 @@ test-sanitize: deps
 
 # libFuzzer (clang, AddressSanitizer), one target after the other, FUZZ_SECONDS each, one job:
 # the scenario reader on text, the sweep reader and its variants, obstacle meshes, the URDF
-# loader. Seeds are tests/fuzz/corpus/<target>/ (committed, small), dictionaries tests/fuzz/*.dict;
-# the corpora grow in $(FUZZ_BUILD_DIR)/corpus/ and anything found is written to
-# $(FUZZ_BUILD_DIR)/findings/ (the target fails). Each run ends with libFuzzer's final stats
-# (stat::average_exec_per_sec).
+# loader (tests/fuzz/run.sh). Seeds are tests/fuzz/corpus/<target>/ (committed, small),
+# dictionaries tests/fuzz/*.dict; the corpora grow in $(FUZZ_BUILD_DIR)/corpus/ and anything
+# found is written to $(FUZZ_BUILD_DIR)/findings/ (the target fails). Each run ends with
+# libFuzzer's final stats (stat::average_exec_per_sec).
 FUZZ_TARGETS ?= scenario_text sweep mesh urdf
 fuzz: deps
 	CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNSQ_FUZZ=ON \
 	  -DNSQ_BUILD_TESTS=OFF $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
-	mkdir -p $(FUZZ_BUILD_DIR)/findings
-	set -e; for t in $(FUZZ_TARGETS); do \
-	  case $$t in scenario_text|sweep) dict=yaml;; *) dict=$$t;; esac; \
-	  mkdir -p $(FUZZ_BUILD_DIR)/corpus/$$t; \
-	  cp tests/fuzz/corpus/$$t/* $(FUZZ_BUILD_DIR)/corpus/$$t/; \
-	  echo "== fuzz_$$t for $(FUZZ_SECONDS) s"; \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
-	    $(FUZZ_BUILD_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
-	    -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 -dict=tests/fuzz/$$dict.dict \
-	    -artifact_prefix=$(FUZZ_BUILD_DIR)/findings/$$t- $(FUZZ_BUILD_DIR)/corpus/$$t; \
-	done
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS)) \
+	  $(if $(filter mesh,$(FUZZ_TARGETS)),fuzz_mesh_fast)
+	tests/fuzz/run.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # Google Benchmark suite (tests/bench), Release, five repetitions of each benchmark (their
 # median is what README "Performance" quotes), results in $(BUILD_DIR)/bench.json.

@@ -43,11 +43,12 @@ struct MeshLoadOptions {
   int max_triangles = 20000;
 };
 
-/// Loads every mesh of a file assimp reads (OBJ, STL, DAE, PLY, ...), with node transforms
-/// applied and identical vertices joined. Point and line elements are dropped with the
-/// vertices only they use, counted in `dropped_non_triangles` and said once on stderr. Throws
-/// MeshError naming the file when it is missing, unreadable, empty, holds no triangle, has
-/// non-finite vertices, or is degenerate (no triangle with area, or no extent along some axis).
+/// Loads every mesh of a file assimp reads (OBJ, STL, PLY, OFF, ...; not COLLADA, refused: see
+/// mesh.cpp), with node transforms applied and identical vertices joined. Point and line elements
+/// are dropped with the vertices only they use, counted in `dropped_non_triangles` and said once on
+/// stderr. Throws MeshError naming the file when it is missing, unreadable, empty, holds no
+/// triangle, has non-finite vertices, or is degenerate (no triangle with area, or no extent along
+/// some axis).
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
 /// How far the mesh is from bounding a convex solid, m: the largest distance by which a vertex
