@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
+#include "app/files/file_loaders.hpp"
 #include "app/files/scenario.hpp"
 #include "test_support.hpp"
 
@@ -196,6 +198,42 @@ TEST(Scenario, EveryMalformedFileFailsWithItsExpectedMessage) {
     ++checked;
   }
   EXPECT_GE(checked, 15);
+}
+
+// parse_scenario on a file's text reads what load_scenario reads from the file, and opens the
+// files it names through the loaders it is given (the fuzz targets' boundary): here loaders that
+// count their calls before handing over to the real ones.
+TEST(Scenario, ParsedTextReadsAsTheFileAndOpensFilesThroughTheLoaders) {
+  const std::string path = source_path("tests/data/scenarios/minimal.yaml");
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int urdfs = 0, meshes = 0, link_checks = 0;
+  FileLoaders counted;
+  const FileLoaders real;
+  counted.urdf = [&](const std::filesystem::path& p, const core::UrdfOptions& o) {
+    ++urdfs;
+    return real.urdf(p, o);
+  };
+  counted.mesh = [&](const std::filesystem::path& p, const collision::MeshLoadOptions& o) {
+    ++meshes;
+    return real.mesh(p, o);
+  };
+  counted.link_meshes = [&](const core::Model& m) {
+    ++link_checks;
+    real.link_meshes(m);
+  };
+  const Scenario parsed = parse_scenario(text, path, counted);
+  const Scenario loaded = load_scenario(path);
+  EXPECT_EQ(parsed.content_hash, loaded.content_hash);
+  EXPECT_EQ(parsed.name, loaded.name);
+  EXPECT_EQ(parsed.model.nq(), loaded.model.nq());
+  ASSERT_EQ(parsed.obstacles.size(), loaded.obstacles.size());
+  for (size_t i = 0; i < parsed.obstacles.size(); ++i) {
+    EXPECT_EQ(parsed.obstacles[i].mesh.vertices, loaded.obstacles[i].mesh.vertices);
+  }
+  EXPECT_EQ(urdfs, 1);
+  EXPECT_EQ(meshes, static_cast<int>(loaded.obstacles.size()));
+  EXPECT_EQ(link_checks, 1);
 }
 
 TEST(Scenario, MissingFileIsNamed) {
