@@ -106,7 +106,8 @@ void drop_unused_vertices(TriangleMesh& mesh) {
 // tests/fuzz/fuzz_mesh and is frozen in tests/data/mesh/bad/. A format is known by the file's
 // extension or, as assimp itself does for an unknown extension, by its first bytes.
 // - COLLADA: a letter in a <p> index list makes the reader loop for ever (collada_p_letter.dae),
-//   and a polylist without its <vcount> crashes it; no shipped mesh is COLLADA, so none is read.
+//   and a polylist without its <vcount> crashes it (collada_polylist_no_vcount.dae, found by
+//   hand next to the first); no shipped mesh is COLLADA, so none is read.
 // - PLY: the reader never returns on a header with no line starting with the word end_header
 //   (ply_no_end_header.ply, ply_end_header_glued.ply).
 void refuse_formats_assimp_fails_on(const fs::path& path, const std::string& source) {

@@ -195,6 +195,9 @@ TEST(MeshErrors, ColladaIsRefused) {
   const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   TempFile unnamed("collada.bin", content);
   EXPECT_NE(error_of(unnamed.path()).find("COLLADA files are not read"), std::string::npos);
+  // A polylist without its <vcount> made the same reader crash (a segmentation fault).
+  const std::string crash = source_path("tests/data/mesh/bad/collada_polylist_no_vcount.dae");
+  EXPECT_NE(error_of(crash).find("COLLADA files are not read"), std::string::npos);
 }
 
 TEST(MeshErrors, OversizedFileIsRefused) {

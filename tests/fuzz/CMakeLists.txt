@@ -19,7 +19,8 @@ target_link_libraries(fuzz_urdf PRIVATE nsq::core)
 # 5.2's OBJ reader allocates and fills a 16 MiB buffer for every file; under ASan each such
 # allocation is fresh memory (about 0.4 s an OBJ input on this machine, against 10 ms without),
 # which would leave fuzz_mesh at a few inputs a second. `make fuzz` fuzzes with this one, then
-# runs every input of the corpus it grew through fuzz_mesh (ASan) once.
+# runs the inputs it found, reduced to those adding coverage, through fuzz_mesh (ASan) once each
+# (tests/fuzz/run.sh).
 set(NSQ_MESH_SOURCES mesh.cpp convex_hull.cpp convex_decomposition.cpp geometry.cpp)
 list(TRANSFORM NSQ_MESH_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/collision/)
 add_executable(fuzz_mesh_fast fuzz_mesh.cpp ${NSQ_MESH_SOURCES} ${PROJECT_SOURCE_DIR}/core/notes.cpp)
