@@ -1,14 +1,46 @@
 #include "collision/mesh.hpp"
 
+#include "collision/mesh_file.hpp"
+
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "core/notes.hpp"
+
+namespace nsq::collision {
+namespace {
+
+// An internal check of assimp's that a file broke (ai_assert).
+class AssimpAssertion : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace
+}  // namespace nsq::collision
+
+// Debian's assimp 5.2 is built with its internal checks on (ASSIMP_BUILD_DEBUG), and the
+// library's handler for a failed one aborts the process: a malformed PLY face list trips one in
+// the triangulation step (found by tests/fuzz/fuzz_mesh: tests/data/mesh/bad/
+// ply_face_list_assert.ply). This definition takes the library's place (the program's own
+// symbol is the one the dynamic linker binds) and throws instead, so that load_mesh refuses
+// the file like any other it cannot read.
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  throw nsq::collision::AssimpAssertion(std::string("assimp's check '") + expression +
+                                        "' failed (" + file + ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
 
 namespace nsq::collision {
 namespace {
@@ -70,6 +102,44 @@ void drop_unused_vertices(TriangleMesh& mesh) {
   mesh.vertices.swap(kept);
 }
 
+// Files assimp 5.2 (Debian 12) does not survive, refused before it sees them; each was found by
+// tests/fuzz/fuzz_mesh and is frozen in tests/data/mesh/bad/. A format is known by the file's
+// extension or, as assimp itself does for an unknown extension, by its first bytes.
+// - COLLADA: a letter in a <p> index list makes the reader loop for ever (collada_p_letter.dae),
+//   and a polylist without its <vcount> crashes it (collada_polylist_no_vcount.dae, found by
+//   hand next to the first); no shipped mesh is COLLADA, so none is read.
+// - PLY: the reader never returns on a header with no line starting with the word end_header
+//   (ply_no_end_header.ply, ply_end_header_glued.ply).
+void refuse_formats_assimp_fails_on(const fs::path& path, const std::string& source) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::ifstream in(path, std::ios::binary);
+  std::string start(256, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<size_t>(in.gcount()));
+  std::string lower = start;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".dae" || extension == ".zae" || lower.find("<collada") != std::string::npos) {
+    throw MeshError(source +
+                    ": COLLADA files are not read (assimp 5.2's reader hangs or crashes on "
+                    "malformed ones): convert it to OBJ, STL or PLY");
+  }
+  const size_t first = lower.find_first_not_of(" \t\r\n");
+  const bool ply_magic = first != std::string::npos && lower.compare(first, 3, "ply") == 0;
+  if (extension != ".ply" && !ply_magic) return;
+  std::istringstream lines(
+      start + std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string word;
+    if (words >> word && word == "end_header") return;
+  }
+  throw MeshError(source + ": a PLY file whose header has no end_header line");
+}
+
 }  // namespace
 
 Eigen::Vector3d TriangleMesh::min_corner() const {
@@ -114,7 +184,7 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
   return convexity_defect(mesh) <= relative_tolerance * diagonal;
 }
 
-TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
   const std::string source = path.string();
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
   std::error_code error;
@@ -127,15 +197,17 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
     throw fail("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
                std::to_string(options.max_file_bytes));
   }
-  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
-    throw fail("the scale must be finite and > 0 on every axis");
-  }
+  refuse_formats_assimp_fails_on(path, source);
 
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.
-  const aiScene* scene =
-      importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                    aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                          aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  } catch (const AssimpAssertion& e) {
+    throw fail(std::string("cannot be read as a mesh: ") + e.what());
+  }
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw fail(std::string("cannot be read as a mesh: ") + importer.GetErrorString());
   }
@@ -144,7 +216,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
   mesh.source = source;
   int non_triangles = 0, bad_indices = 0;
   try {
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale, mesh, non_triangles,
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), Eigen::Vector3d::Ones(), mesh, non_triangles,
             bad_indices);
   } catch (const MeshError& e) {
     throw fail(e.what());
@@ -170,7 +242,16 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
                " triangles, more than the limit of " + std::to_string(options.max_triangles) +
                ": simplify it (a collision mesh needs hundreds)");
   }
-  for (const Eigen::Vector3d& v : mesh.vertices) {
+  return mesh;
+}
+
+TriangleMesh scale_mesh(TriangleMesh mesh, const Eigen::Vector3d& scale) {
+  const auto fail = [&](const std::string& what) { return MeshError(mesh.source + ": " + what); };
+  if (!scale.allFinite() || !(scale.array() > 0).all()) {
+    throw fail("the scale must be finite and > 0 on every axis");
+  }
+  for (Eigen::Vector3d& v : mesh.vertices) {
+    v = scale.cwiseProduct(v);
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }
 
@@ -194,6 +275,13 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
     throw fail("degenerate: the mesh is flat (no extent along some axis)");
   }
   return mesh;
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
+    throw MeshError(path.string() + ": the scale must be finite and > 0 on every axis");
+  }
+  return scale_mesh(read_unscaled_mesh(path, options), options.scale);
 }
 
 }  // namespace nsq::collision

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "collision/mesh.hpp"
 #include "test_support.hpp"
@@ -146,6 +147,57 @@ TEST(MeshErrors, NonFiniteVertexIsRejected) {
   const std::string message = error_of(nan.path());
   EXPECT_NE(message.find(nan.path()), std::string::npos) << message;
   EXPECT_FALSE(message.empty());
+}
+
+// Found by fuzz_mesh: assimp 5.2's PLY reader looped for ever on a header with no end_header
+// line (tests/data/mesh/bad/ply_no_end_header.ply, ply_end_header_glued.ply); the loader now
+// refuses it first, whatever the file's extension, and still reads a PLY file whose header ends.
+TEST(MeshErrors, PlyHeaderWithoutEndIsRefused) {
+  const std::string frozen = source_path("tests/data/mesh/bad/ply_no_end_header.ply");
+  const std::string message = error_of(frozen);
+  EXPECT_NE(message.find(frozen), std::string::npos) << message;
+  EXPECT_NE(message.find("no end_header"), std::string::npos) << message;
+  const std::string glued = source_path("tests/data/mesh/bad/ply_end_header_glued.ply");
+  EXPECT_NE(error_of(glued).find("no end_header"), std::string::npos) << error_of(glued);
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  TempFile unnamed("no_end.bin", header + body);
+  EXPECT_NE(error_of(unnamed.path()).find("no end_header"), std::string::npos);
+  TempFile good("tetra.ply", header + "end_header\n" + body);
+  const TriangleMesh tetra = load_mesh(good.path());
+  EXPECT_EQ(tetra.triangles.size(), 4u);
+  EXPECT_NEAR(tetra.volume(), 1.0 / 6.0, 1e-9);
+}
+
+// Found by fuzz_mesh: a PLY face list that trips an internal check of assimp's (ai_assert in its
+// triangulation), whose handler aborted the process; the check now throws and the file is
+// refused (collision/mesh.cpp replaces the handler). A leak inside assimp's PLY reader on a
+// malformed body, also found by fuzz_mesh, is assimp's own (tests/lsan.supp); the file fails.
+TEST(MeshErrors, AssimpInternalCheckIsAnError) {
+  const std::string frozen = source_path("tests/data/mesh/bad/ply_face_list_assert.ply");
+  const std::string message = error_of(frozen);
+  EXPECT_NE(message.find(frozen), std::string::npos) << message;
+  EXPECT_NE(message.find("assimp's check"), std::string::npos) << message;
+  const std::string leak = source_path("tests/data/mesh/bad/ply_binary_in_ascii_body_leak.ply");
+  EXPECT_NE(error_of(leak).find(leak), std::string::npos);
+}
+
+// Found by fuzz_mesh: a letter in a COLLADA <p> index list made assimp 5.2's reader loop for ever
+// (tests/data/mesh/bad/collada_p_letter.dae); COLLADA is refused, by extension or by content.
+TEST(MeshErrors, ColladaIsRefused) {
+  const std::string frozen = source_path("tests/data/mesh/bad/collada_p_letter.dae");
+  const std::string message = error_of(frozen);
+  EXPECT_NE(message.find(frozen), std::string::npos) << message;
+  EXPECT_NE(message.find("COLLADA files are not read"), std::string::npos) << message;
+  std::ifstream in(frozen, std::ios::binary);
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  TempFile unnamed("collada.bin", content);
+  EXPECT_NE(error_of(unnamed.path()).find("COLLADA files are not read"), std::string::npos);
+  // A polylist without its <vcount> made the same reader crash (a segmentation fault).
+  const std::string crash = source_path("tests/data/mesh/bad/collada_polylist_no_vcount.dae");
+  EXPECT_NE(error_of(crash).find("COLLADA files are not read"), std::string::npos);
 }
 
 TEST(MeshErrors, OversizedFileIsRefused) {
