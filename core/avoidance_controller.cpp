@@ -329,46 +329,13 @@ void narrow(double base, double step, double lo, double hi, double& s_lo, double
   }
 }
 
-// Safety priority's braking where the null space cannot: each joint outside its acceleration
-// bounds is brought to them directly (the torque A Δa), which the end effector feels (the task
-// yields as far as the bounds take). Fills what brake_in_null_space fills.
-void brake_in_joint_space(const Model& model, const ControllerOptions& options,
-                          ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,
-                          const Eigen::MatrixXd& a) {
-  data.accel_step.setZero();
-  bool braking = false;
-  for (int i = 0; i < model.nq(); ++i) {
-    double lo, hi;
-    acceleration_bounds(options.limits, i, data.dynamics.q[i], v[i], lo, hi);
-    data.accel_bound_lo[i] = lo;
-    data.accel_bound_hi[i] = hi;
-    const double base = data.accel_base[i];
-    if (base >= lo && base <= hi) continue;
-    // Where the bounds cross (a joint faster than its braking allows), the harder one wins.
-    const double target = base < lo ? std::min(lo, hi) : std::max(hi, lo);
-    data.accel_step[i] = target - base;
-    if (lo > hi) data.accel_bound_lo[i] = data.accel_bound_hi[i] = target;
-    braking = true;
-  }
-  data.tau_brake.setZero();
-  if (!braking) return;
-  data.tau_brake.noalias() = a * data.accel_step;
-  data.tau_base += data.tau_brake;
-  data.accel_base += data.accel_step;
-}
-
 // Saturation in the null space (Flacco et al. 2015): where the task and damping alone take a
 // joint outside its acceleration bounds (a joint coasting towards a velocity or position
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
 // to their bounds in the least-squares sense is added as the torque A Z c, which moves no end
 // effector (J_P A⁻¹ A Z c = J_P Z c = 0). Fills data.accel_bound_lo/hi and data.tau_brake.
 void brake_in_null_space(const Model& model, const ControllerOptions& options, ControllerData& data,
-                         const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a,
-                         bool joint_space = false) {
-  if (joint_space) {
-    brake_in_joint_space(model, options, data, v, a);
-    return;
-  }
+                         const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a) {
   const JointMatrix& z = data.projector.joint_basis;
   const int k = static_cast<int>(z.cols());
   JointMatrix normal = JointMatrix::Zero(k, k);
@@ -397,14 +364,14 @@ void brake_in_null_space(const Model& model, const ControllerOptions& options, C
 }
 
 // The largest s ∈ [0, 1] for τ = tau_base + s·tau_step that keeps every joint's acceleration
-// bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them (adding the
-// braking torque to tau_base); −1 when even then s = 0 breaks one.
-double scale_at_base(const Model& model, const ControllerOptions& options, ControllerData& data,
-                     const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
-                     const Eigen::MatrixXd& a, bool joint_space_braking = false) {
+// bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them; 0 when
+// even then s = 0 breaks one (counted).
+double kinematic_scale(const Model& model, const ControllerOptions& options, ControllerData& data,
+                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+                       const Eigen::MatrixXd& a) {
   data.accel_base = data.tau_base - h_plus_g;
   data.llt.solveInPlace(data.accel_base);
-  brake_in_null_space(model, options, data, v, a, joint_space_braking);
+  brake_in_null_space(model, options, data, v, a);
   data.accel_step = data.tau_step;
   data.llt.solveInPlace(data.accel_step);
   double lo = 0.0, hi = 1.0;
@@ -413,23 +380,11 @@ double scale_at_base(const Model& model, const ControllerOptions& options, Contr
     narrow(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i] - slack,
            data.accel_bound_hi[i] + slack, lo, hi);
   }
-  return lo > hi ? -1.0 : hi;
-}
-
-// s of scale_at_base; where no s keeps the bounds (counted) it is 0, except under safety
-// priority with a pair activated: there the task ranks below avoidance and the limits, so the
-// braking acts in the joint space (brake_in_joint_space) and s is the largest for that base.
-double kinematic_scale(const Model& model, const ControllerOptions& options, ControllerData& data,
-                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
-                       const Eigen::MatrixXd& a) {
-  data.joint_space_braking = false;
-  const double s = scale_at_base(model, options, data, v, h_plus_g, a);
-  if (s >= 0.0) return s;
-  ++data.infeasible_ticks;
-  if (options.priority.priority != Priority::kSafety || !(data.activation > 0.0)) return 0.0;
-  data.joint_space_braking = true;
-  data.tau_base = data.tau_task + data.tau_damping;
-  return std::max(0.0, scale_at_base(model, options, data, v, h_plus_g, a, true));
+  if (lo > hi) {
+    ++data.infeasible_ticks;
+    return 0.0;
+  }
+  return hi;
 }
 
 // The largest r ∈ [0, 1] for τ = tau_base + r·tau_step within the torque limits and the torque

@@ -33,12 +33,9 @@
 // smoothly (C¹) from 0 to 1 over the transition width; the λ part of its force is applied past
 // the projector and the task torque's share that pushes the link towards the obstacle is
 // removed (a unilateral 1-D priority inversion), so that avoidance takes precedence, and the
-// task is handed back as λ falls. Ranked below avoidance, the task also yields to the joint
-// bounds there: where no avoidance scale keeps them (the base command alone breaks one the null
-// space cannot brake), each such joint is braked to its bound directly in the joint space
-// (DESIGN.md §10), which the end effector feels; under `strict` braking stays in the null space.
-// The activation-weighted blend follows Dietrich, Wimböck, Albu-Schäffer & Hirzinger, "Integration
-// of reactive, torque-based self-collision avoidance into a task hierarchy", IEEE T-RO 28(6), 2012.
+// task is handed back as λ falls. The activation-weighted blend follows Dietrich, Wimböck,
+// Albu-Schäffer & Hirzinger, "Integration of reactive, torque-based self-collision avoidance
+// into a task hierarchy", IEEE T-RO 28(6), 2012.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -184,10 +181,7 @@ struct ControllerData {
   /// r of the last tick: the share of the way from the last avoidance torque to this one's the
   /// torque limits and rate allowed (1: all of it).
   double rate_scale = 1.0;
-  double activation = 0.0;  ///< the largest λ over the active pairs (safety priority)
-  /// Safety priority: the last tick braked in the joint space (the null space could not keep
-  /// the joint bounds), which the end effector feels.
-  bool joint_space_braking = false;
+  double activation = 0.0;    ///< the largest λ over the active pairs (safety priority)
   bool rate_limited = false;  ///< the last tick's torque was clipped to the torque rate
   long infeasible_ticks = 0;  ///< ticks where no scale kept every joint bound (counted)
   /// Numerical warnings, counted over the run (MuJoCo-style), not printed per tick.

@@ -222,46 +222,5 @@ TEST_F(HeldTask, SafetyActivationIsSmoothAndRemovesTheTaskPush) {
   EXPECT_EQ(data.active.at(0).activation, 0.0);
 }
 
-// Safety priority ranks the task below avoidance and the joint bounds: where the task's own
-// torque alone would break an acceleration bound the null space cannot brake (an arm moving at
-// 60 % of its speed limits, which the task's damping brakes hard, here), strict priority keeps the
-// task whole and counts the tick infeasible, while safety priority with a pair activated yields the
-// share of the task that keeps every bound.
-TEST_F(HeldTask, SafetyTaskYieldsToTheJointBounds) {
-  options.limits.velocity = model.velocity_limits();
-  options.limits.acceleration = Eigen::VectorXd(7);
-  options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
-  options.limits.torque_rate = 0.0;
-  const Eigen::VectorXd q = test::panda_ready();
-  LinkProximity pair = random_pair(q);
-  pair.distance = 0.005;  // λ = 1
-  Eigen::VectorXd v = 0.6 * model.velocity_limits();
-  for (int i = 1; i < 7; i += 2)
-    v[i] = -v[i];
-  const auto accelerations = [&] {
-    Data d(model);
-    forward_kinematics(model, d, q);
-    return Eigen::VectorXd(compute_mass_matrix(model, d).llt().solve(
-        data.tau - compute_nonlinear_effects(model, d, v)));
-  };
-  const auto exceeds = [&](const Eigen::VectorXd& accel) {
-    return (accel.cwiseAbs().array() >
-            options.limits.acceleration_fraction * options.limits.acceleration.array() + 1e-6)
-        .any();
-  };
-  hold_current_pose(model, ee, data, q);
-
-  compute_control(model, ee, options, data, q, v, {pair});
-  EXPECT_EQ(data.infeasible_ticks, 1);
-  EXPECT_TRUE(exceeds(accelerations()));  // strict: the task is kept whole
-  EXPECT_FALSE(data.joint_space_braking);
-
-  options.priority.priority = Priority::kSafety;
-  compute_control(model, ee, options, data, q, v, {pair});
-  EXPECT_EQ(data.infeasible_ticks, 2);
-  EXPECT_TRUE(data.joint_space_braking);
-  EXPECT_FALSE(exceeds(accelerations())) << accelerations().transpose();
-}
-
 }  // namespace
 }  // namespace nsq::core
