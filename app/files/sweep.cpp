@@ -510,7 +510,9 @@ Sweep load_sweep(const fs::path& path) {
   sweep.description = top.text("description", "");
 
   if (!top.has("scenario")) top.fail_at_key("scenario", "required: the base scenario file");
-  const std::string base_file = resolve(base_dir, top.text("scenario", "")).string();
+  // As given, relative to the sweep file's folder as given (not made absolute): summary.csv
+  // holds it, and the same sweep run from clones at different paths gives the same bytes.
+  const std::string base_file = resolve(path.parent_path(), top.text("scenario", "")).string();
   try {
     sweep.base = load_scenario(base_file);
   } catch (const ScenarioError& e) {

@@ -202,6 +202,45 @@ TEST_F(BatchCli, SweepWritesStatisticsAndItsShardsMerge) {
   }
 }
 
+// The same sweep and batch in two clones at different paths, each run from its clone's root:
+// summary.csv holds the paths as given (relative), so every output file has the same bytes.
+TEST_F(BatchCli, TheSameSweepFromTwoClonesAtDifferentPathsGivesTheSameBytes) {
+  std::vector<fs::path> clones{dir_ / "one" / "nsq", dir_ / "two" / "deeper" / "nsq"};
+  for (const fs::path& clone : clones) {
+    fs::create_directories(clone / "sweeps");
+    fs::copy_file(test::source_path("assets/obstacles/sphere.obj"), clone / "sphere.obj");
+    std::ofstream(clone / "base.yaml")
+        << "name: base\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
+           "1.5707963267948966, 0.7853981633974483]\n"
+           "simulation: {duration: 0.2}\nobstacles:\n  - mesh: sphere.obj\n"
+           "    pose: {position: [-0.1026, -0.30, 0.6148]}\n";
+    std::ofstream(clone / "sweeps" / "small.yaml")
+        << "name: small\nscenario: ../base.yaml\n"
+           "approach: {target: [-0.1026, -0.1292, 0.6148], distance: 0.2, start: 0}\n"
+           "parameters:\n  speed: [0.1, 0.2]\n";
+    for (const std::string command : {"sweep sweeps/small.yaml --jobs 1 --out out/sweep",
+                                      "batch base.yaml --jobs 1 --out out/batch"}) {
+      const std::string line =
+          "cd '" + clone.string() + "' && " + NSQ_BINARY + " " + command + " > /dev/null 2>&1";
+      ASSERT_EQ(std::system(line.c_str()), 0) << line;
+    }
+  }
+  const std::string csv = read(clones[0] / "out" / "sweep" / "summary.csv");
+  EXPECT_NE(csv.find(",base.yaml,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find(dir_.string()), std::string::npos) << csv;
+  for (const char* file :
+       {"sweep/summary.csv", "sweep/batch.json", "sweep/aggregate.csv", "sweep/paired.csv",
+        "sweep/report.md", "batch/summary.csv", "batch/batch.json"}) {
+    const std::string first = read(clones[0] / "out" / file);
+    EXPECT_FALSE(first.empty()) << file;
+    EXPECT_EQ(first, read(clones[1] / "out" / file)) << file;
+  }
+  // A run's summary.json (which also holds its wall-clock time) names the file the same way.
+  const std::string json =
+      read(clones[1] / "out" / "sweep" / "small_0001" / "projected" / "summary.json");
+  EXPECT_NE(json.find("\"scenario_file\": \"base.yaml\""), std::string::npos) << json;
+}
+
 TEST(BatchCliHelp, EveryNewCommandHasHelp) {
   for (const std::string command : {"batch", "sweep", "merge", "check"}) {
     const auto result = run_nsq(command + " --help");
