@@ -30,10 +30,11 @@ add_library(nsq_app
   report/plot.cpp
   report/quality_map.cpp
   report/replay_page.cpp
-  # cli/: `nsq inspect` (the other commands are in the executable below)
+  # cli/: `nsq inspect` and the Slurm job script (the other commands are in the executable below)
   cli/inspect.cpp
   cli/inspect_point.cpp
   cli/inspect_distances.cpp
+  cli/slurm_script.cpp
 )
 add_library(nsq::app ALIAS nsq_app)
 target_include_directories(nsq_app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "app/cli/inspect.hpp"  // UsageError
+#include "app/cli/slurm_script.hpp"
 #include "app/files/expect.hpp"
 #include "app/files/sweep.hpp"
 #include "app/report/sweep_stats.hpp"
@@ -73,6 +74,7 @@ BatchCommands::BatchCommands(CLI::App& cli) {
                      "Output folder (default out/batch): summary.csv, batch.json, and "
                      "NAME/MODE/{timeseries.csv,summary.json}");
   batch_->add_option("--shard", shard_, shard_help)->capture_default_str();
+  add_slurm_options(batch_);
 
   sweep_ = cli.add_subcommand(
       "sweep", "Run a parameter sweep: per-run summaries, per-mode statistics, paired comparison");
@@ -83,6 +85,7 @@ BatchCommands::BatchCommands(CLI::App& cli) {
                      "paired.csv, report.md, batch.json, NAME/MODE/summary.json");
   sweep_->add_option("--shard", shard_, shard_help)->capture_default_str();
   sweep_->add_flag("--timeseries", timeseries_, "Also write every run's timeseries.csv");
+  add_slurm_options(sweep_);
 
   merge_ = cli.add_subcommand(
       "merge", "Combine the output folders of a batch's or sweep's shards into the full result");
@@ -97,6 +100,46 @@ BatchCommands::BatchCommands(CLI::App& cli) {
   check_->add_option("--out", out_, "Also write NAME/MODE/{timeseries.csv,summary.json} here");
 }
 
+void BatchCommands::add_slurm_options(CLI::App* command) {
+  CLI::Option* slurm =
+      command
+          ->add_option("--slurm", slurm_,
+                       "Run nothing here: write OUT/slurm.sh, a Slurm job array of N shards "
+                       "and a merge job after them (afterok); submit it with "
+                       "`sbatch OUT/slurm.sh`, the merged result lands in OUT")
+          ->check(CLI::PositiveNumber);
+  slurm->excludes(command->get_option("--shard"));
+  slurm->excludes(command->get_option("--jobs"));
+  command->add_option("--partition", partition_, "With --slurm: the partition of the jobs")
+      ->needs(slurm);
+  command->add_option("--time", time_, "With --slurm: each job's time limit (Slurm's --time)")
+      ->needs(slurm);
+  command
+      ->add_option("--cpus-per-task", cpus_per_task_,
+                   "With --slurm: cores of each shard, which runs that many worker threads")
+      ->check(CLI::PositiveNumber)
+      ->needs(slurm)
+      ->capture_default_str();
+}
+
+int BatchCommands::write_slurm_job(const std::string& name, const std::vector<std::string>& command,
+                                   const fs::path& out) const {
+  SlurmJob job;
+  job.name = "nsq-" + name;
+  job.nsq = fs::canonical("/proc/self/exe");
+  job.workdir = fs::current_path();
+  job.command = command;
+  job.out = fs::absolute(out).lexically_normal();
+  job.shards = slurm_;
+  job.partition = partition_;
+  job.time = time_;
+  job.cpus_per_task = cpus_per_task_;
+  const fs::path script = write_slurm_script(job);
+  std::cout << "wrote " << script.string() << " (" << slurm_ << " shards and a merge job)\n"
+            << "submit it with: sbatch " << shell_quote(script.string()) << "\n";
+  return 0;
+}
+
 std::optional<int> BatchCommands::run() const {
   if (*batch_) return run_batch_command();
   if (*sweep_) return run_sweep_command();
@@ -107,6 +150,15 @@ std::optional<int> BatchCommands::run() const {
 
 int BatchCommands::run_batch_command() const {
   const fs::path out = out_.empty() ? fs::path("out/batch") : fs::path(out_);
+  if (slurm_ > 0) {
+    std::vector<std::string> command{"batch"};
+    command.insert(command.end(), files_.begin(), files_.end());
+    if (!modes_.empty()) {
+      parse_mode_list(modes_, "--modes");  // a bad list fails here, not in every shard
+      command.insert(command.end(), {"--modes", modes_});
+    }
+    return write_slurm_job("batch", command, out);
+  }
   BatchOptions options = batch_options(jobs_, shard_, out);
   std::optional<std::vector<AvoidanceMode>> modes;
   if (!modes_.empty()) modes = parse_mode_list(modes_, "--modes");
@@ -122,6 +174,11 @@ int BatchCommands::run_batch_command() const {
 int BatchCommands::run_sweep_command() const {
   const Sweep sweep = load_sweep(sweep_file_);
   const fs::path out = out_.empty() ? fs::path("out") / sweep.name : fs::path(out_);
+  if (slurm_ > 0) {
+    std::vector<std::string> command{"sweep", sweep_file_};
+    if (timeseries_) command.push_back("--timeseries");
+    return write_slurm_job(sweep.name, command, out);
+  }
   BatchOptions options = batch_options(jobs_, shard_, out);
   options.write_timeseries = timeseries_;
   const std::vector<std::vector<SweepValue>> points = sweep_points(sweep);

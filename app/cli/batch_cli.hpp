@@ -3,6 +3,7 @@
 // sweeps"). Part of the nsq executable, not of the library.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ class BatchCommands {
   int run_sweep_command() const;
   int run_merge_command() const;
   int run_check_command() const;
+  void add_slurm_options(CLI::App* command);
+  // With --slurm: writes the job script for `command` (nsq's arguments) and returns 0.
+  int write_slurm_job(const std::string& name, const std::vector<std::string>& command,
+                      const std::filesystem::path& out) const;
 
   CLI::App* batch_ = nullptr;
   CLI::App* sweep_ = nullptr;
@@ -38,6 +43,10 @@ class BatchCommands {
   std::string out_;
   std::string shard_ = "0/1";
   bool timeseries_ = false;
+  int slurm_ = 0;  ///< --slurm N: 0 runs here
+  std::string partition_;
+  std::string time_;
+  int cpus_per_task_ = 1;
 };
 
 }  // namespace nsq::app

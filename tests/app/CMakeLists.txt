@@ -32,6 +32,8 @@ nsq_add_unit_test(app_sweep_test SOURCES sweep_test.cpp LIBS nsq::app)
 nsq_add_unit_test(app_sweep_stats_test SOURCES sweep_stats_test.cpp LIBS nsq::app)
 nsq_add_unit_test(app_batch_test SOURCES batch_test.cpp LIBS nsq::app)
 nsq_add_unit_test(app_batch_cli_test SOURCES batch_cli_test.cpp)
+nsq_add_unit_test(app_slurm_script_test SOURCES slurm_script_test.cpp LIBS nsq::app)
+add_dependencies(app_slurm_script_test nsq)
 add_dependencies(app_batch_cli_test nsq)
 
 # Scripted approaches: one test per file in scenarios/approaches/ (label `scenario`), which runs
