@@ -14,7 +14,8 @@ DEBIAN_PACKAGES := \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   gnuplot-nox clang libclang-rt-14-dev \
-  nodejs chromium
+  nodejs chromium \
+  slurm-wlm munge
 # npm: Debian's package, unless an npm is there already (NodeSource's nodejs ships its own and
 # conflicts with Debian's npm package).
 DEBIAN_PACKAGES += $(if $(shell command -v npm),,npm)
@@ -25,8 +26,8 @@ SANITIZE_BUILD_DIR ?= build-sanitize
 FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build demo test test-unit test-scenario test-sanitize fuzz bench \
-  format format-check clean
+.PHONY: all deps configure build demo test test-unit test-scenario test-cluster test-sanitize \
+  fuzz bench format format-check clean
 
 all: build
 
@@ -61,6 +62,9 @@ test-unit: build
 
 test-scenario: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -L scenario
+
+test-cluster: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -L cluster
 
 # Every unit and scenario test built with AddressSanitizer and UndefinedBehaviorSanitizer
 # (g++, -O1, its own build folder). A finding aborts the test that made it.

@@ -52,3 +52,11 @@ endif()
 if(NSQ_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Issue 18: a one-node Slurm cluster (slurm-wlm, munge; as root) runs a sweep's `--slurm` job
+# script, and the merged result equals the one-process sweep byte for byte. Label `cluster`.
+add_test(NAME cluster.slurm_sweep_merges_byte_for_byte
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh $<TARGET_FILE:nsq>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster.slurm_sweep_merges_byte_for_byte PROPERTIES LABELS cluster
+                     TIMEOUT 300)
