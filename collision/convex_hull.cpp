@@ -237,4 +237,13 @@ ConvexHull convex_hull(const std::vector<Eigen::Vector3d>& points, double tolera
   return builder.result();
 }
 
+TriangleMesh convex_hull_mesh(const TriangleMesh& mesh) {
+  const ConvexHull hull = convex_hull(mesh.vertices);
+  TriangleMesh convex;
+  convex.source = mesh.source + " (convex hull)";
+  convex.vertices = hull.vertices;
+  convex.triangles = hull.triangles;
+  return convex;
+}
+
 }  // namespace nsq::collision

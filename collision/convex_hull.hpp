@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "collision/mesh.hpp"
+
 namespace nsq::collision {
 
 /// A closed convex polytope as a triangle mesh: every vertex is extreme, every triangle is wound
@@ -36,5 +38,9 @@ class DegenerateHullError : public std::invalid_argument {
 /// a negative tolerance means 1e-9 of the points' bounding-box diagonal.
 /// Throws DegenerateHullError when the points span no volume.
 ConvexHull convex_hull(const std::vector<Eigen::Vector3d>& points, double tolerance = -1.0);
+
+/// The convex hull of `mesh`'s vertices as a mesh, its source named "<source> (convex hull)".
+/// Throws DegenerateHullError as convex_hull does.
+TriangleMesh convex_hull_mesh(const TriangleMesh& mesh);
 
 }  // namespace nsq::collision

@@ -445,19 +445,14 @@ class StartClearanceScenes {
     key << o.mesh_path << ' ' << o.scale.transpose();
     const std::lock_guard<std::mutex> lock(mutex_);
     std::shared_ptr<const collision::Scene>& scene = scenes_[key.str()];
-    if (!scene) scene = std::make_shared<const collision::Scene>(model, std::vector{hull(o.mesh)});
+    if (!scene) {
+      scene = std::make_shared<const collision::Scene>(
+          model, std::vector{collision::Shape::from_mesh(collision::convex_hull_mesh(o.mesh))});
+    }
     return scene;
   }
 
  private:
-  static collision::Shape hull(const collision::TriangleMesh& mesh) {
-    const collision::ConvexHull hull = collision::convex_hull(mesh.vertices);
-    collision::TriangleMesh convex;
-    convex.source = mesh.source + " (convex hull)";
-    convex.vertices = hull.vertices;
-    convex.triangles = hull.triangles;
-    return collision::Shape::from_mesh(std::move(convex));
-  }
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const collision::Scene>> scenes_;
 };

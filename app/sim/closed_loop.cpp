@@ -15,12 +15,7 @@ collision::TriangleMesh effective_mesh(const ObstacleSpec& obstacle) {
   if (!obstacle.convex.value_or(false) || collision::is_convex(obstacle.mesh)) {
     return obstacle.mesh;
   }
-  const collision::ConvexHull hull = collision::convex_hull(obstacle.mesh.vertices);
-  collision::TriangleMesh mesh;
-  mesh.source = obstacle.mesh.source + " (convex hull)";
-  mesh.vertices = hull.vertices;
-  mesh.triangles = hull.triangles;
-  return mesh;
+  return collision::convex_hull_mesh(obstacle.mesh);
 }
 
 Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
