@@ -145,6 +145,9 @@ ControllerData::ControllerData(const Model& model)
   tau_previous = Eigen::VectorXd::Zero(n);
   tau_avoidance_previous = Eigen::VectorXd::Zero(n);
   tau_posture = Eigen::VectorXd::Zero(n);
+  tau_external = Eigen::VectorXd::Zero(n);
+  tau_override = Eigen::VectorXd::Zero(n);
+  v_previous = Eigen::VectorXd::Zero(n);
   j_n = Eigen::RowVectorXd::Zero(n);
   for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
                              &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
@@ -162,6 +165,8 @@ void reset_torque_history(const Model& model, const ControllerOptions& options,
                           ControllerData& data) {
   data.tau_previous = compute_gravity(model, data.dynamics, options.gravity);
   data.tau_avoidance_previous.setZero();
+  data.tau_external.setZero();
+  data.has_previous = false;
 }
 
 void hold_tracking_origin(const Model& model, const TrackingTaskOptions& tracking,
@@ -283,36 +288,105 @@ void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
   data.tau_task.noalias() -= (data.activation * normal_accel / inverse_mass) * data.j_n.transpose();
 }
 
+// The speeds [v_lo, v_hi] joint i may have at q: `fraction` of its velocity limit, and the speed
+// from which it can still brake before `margin` from its position limits (±inf where it has
+// neither).
+void speed_bounds(const JointLimitOptions& limits, int i, double q, double fraction, double margin,
+                  double& v_lo, double& v_hi) {
+  v_hi = std::numeric_limits<double>::infinity();
+  v_lo = -v_hi;
+  if (limits.velocity.size() > i && limits.velocity[i] > 0) {
+    v_hi = fraction * limits.velocity[i];
+    v_lo = -v_hi;
+  }
+  if (limits.upper.size() > i && std::isfinite(limits.upper[i])) {
+    // Braking planned at half the deceleration the bounds allow: the rest is margin for a
+    // controller model that is not the plant's.
+    const bool has_accel = limits.acceleration.size() > i;
+    const double braking =
+        has_accel ? 0.5 * limits.acceleration_fraction * limits.acceleration[i] : limits.braking;
+    const double room_up = std::max(0.0, limits.upper[i] - margin - q);
+    const double room_down = std::max(0.0, q - limits.lower[i] - margin);
+    v_hi = std::min(v_hi, std::sqrt(2.0 * braking * room_up));
+    v_lo = std::max(v_lo, -std::sqrt(2.0 * braking * room_down));
+  }
+}
+
 // The per-joint acceleration bounds of the limits one horizon ahead (Flacco et al. 2015, §III),
 // as [lo, hi]; a joint without limits gets ±inf.
 void acceleration_bounds(const JointLimitOptions& limits, int i, double q, double v, double& lo,
                          double& hi) {
   lo = -std::numeric_limits<double>::infinity();
   hi = std::numeric_limits<double>::infinity();
+  if (limits.acceleration.size() > i) {
+    hi = limits.acceleration_fraction * limits.acceleration[i];
+    lo = -hi;
+  }
+  double v_lo, v_hi;
+  speed_bounds(limits, i, q, limits.velocity_fraction, limits.position_margin, v_lo, v_hi);
   const double t = limits.horizon;
-  const bool has_accel = limits.acceleration.size() > i;
-  const double a_max = has_accel ? limits.acceleration_fraction * limits.acceleration[i] : 0.0;
-  if (has_accel) {
-    lo = -a_max;
-    hi = a_max;
-  }
-  double v_hi = std::numeric_limits<double>::infinity(), v_lo = -v_hi;
-  if (limits.velocity.size() > i && limits.velocity[i] > 0) {
-    v_hi = limits.velocity_fraction * limits.velocity[i];
-    v_lo = -v_hi;
-  }
-  if (limits.upper.size() > i && std::isfinite(limits.upper[i])) {
-    // The speed from which the joint can still brake before its margin.
-    // Braking planned at half the deceleration the bounds allow: the rest is margin for a
-    // controller model that is not the plant's.
-    const double braking = has_accel ? 0.5 * a_max : limits.braking;
-    const double room_up = std::max(0.0, limits.upper[i] - limits.position_margin - q);
-    const double room_down = std::max(0.0, q - limits.lower[i] - limits.position_margin);
-    v_hi = std::min(v_hi, std::sqrt(2.0 * braking * room_up));
-    v_lo = std::max(v_lo, -std::sqrt(2.0 * braking * room_down));
-  }
   if (std::isfinite(v_hi)) hi = std::min(hi, (v_hi - v) / t);
   if (std::isfinite(v_lo)) lo = std::max(lo, (v_lo - v) / t);
+}
+
+// τ̂_ext = A q̈ + h + g − τ_last with q̈ the change of the measured q̇ over the last period:
+// what the plant received beyond the command (a contact, a payload, a model error), filtered
+// to first order with the time constant `external_torque_filter` (the estimate a momentum
+// observer gives; Haddadin, De Luca & Albu-Schäffer, "Robot collisions: a survey on detection,
+// isolation, and identification", IEEE T-RO 33(6), 2017, §IV). The limit bounds predict the
+// plant's acceleration with it, so they brake against a push the model does not know.
+void estimate_external_torque(const JointLimitOptions& limits, ControllerData& data,
+                              const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a,
+                              const Eigen::VectorXd& h_plus_g, double dt) {
+  if (!(limits.external_torque_filter > 0.0) || !(dt > 0.0)) return;
+  if (data.has_previous) {
+    data.accel_step = (v - data.v_previous) / dt;
+    data.tau_step.noalias() = a * data.accel_step;
+    data.tau_step += h_plus_g - data.tau_previous;
+    const double alpha = dt / (limits.external_torque_filter + dt);
+    if (data.tau_step.allFinite()) data.tau_external += alpha * (data.tau_step - data.tau_external);
+  }
+  data.v_previous = v;
+  data.has_previous = true;
+}
+
+// The joint limits over the task, the last resort (the hard constraints of Flacco et al. 2015
+// rank above every task): where the plant's acceleration under τ, predicted with τ̂_ext, would
+// take a joint past `override_fraction` of its velocity limit one horizon ahead (or towards its
+// position limit faster than it can brake), that joint's acceleration is set to the bound (at
+// most the acceleration limit of deceleration) by the joint-space torque A Δq̈, which moves the
+// end effector. The null-space bounds keep every joint below velocity_fraction unless a push
+// or a model error overwhelms them, so this acts only then. Fills data.tau_override.
+void override_task(const Model& model, const JointLimitOptions& limits, ControllerData& data,
+                   const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a,
+                   const Eigen::VectorXd& h_plus_g) {
+  data.tau_override.setZero();
+  if (!(limits.override_fraction > 0.0)) return;
+  data.accel_step = data.tau - h_plus_g + data.tau_external;
+  data.llt.solveInPlace(data.accel_step);  // the plant's acceleration, as predicted
+  data.accel_base.setZero();               // Δq̈
+  bool any = false;
+  for (int i = 0; i < model.nq(); ++i) {
+    double v_lo, v_hi;
+    speed_bounds(limits, i, data.dynamics.q[i], limits.override_fraction, 0.0, v_lo, v_hi);
+    const double deceleration = limits.acceleration.size() > i
+                                    ? limits.acceleration[i]
+                                    : std::numeric_limits<double>::infinity();
+    const double hi = std::max((v_hi - v[i]) / limits.horizon, -deceleration);
+    const double lo = std::min((v_lo - v[i]) / limits.horizon, deceleration);
+    const double accel = data.accel_step[i];
+    if (accel > hi) {
+      data.accel_base[i] = hi - accel;
+      any = true;
+    } else if (accel < lo) {
+      data.accel_base[i] = lo - accel;
+      any = true;
+    }
+  }
+  if (!any) return;
+  ++data.override_ticks;
+  data.tau_override.noalias() = a * data.accel_base;
+  data.tau += data.tau_override;
 }
 
 // Narrows [s_lo, s_hi] to the s with lo ≤ base + s·step ≤ hi.
@@ -369,7 +443,7 @@ void brake_in_null_space(const Model& model, const ControllerOptions& options, C
 double kinematic_scale(const Model& model, const ControllerOptions& options, ControllerData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
                        const Eigen::MatrixXd& a) {
-  data.accel_base = data.tau_base - h_plus_g;
+  data.accel_base = data.tau_base - h_plus_g + data.tau_external;
   data.llt.solveInPlace(data.accel_base);
   brake_in_null_space(model, options, data, v, a);
   data.accel_step = data.tau_step;
@@ -440,6 +514,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   const Eigen::MatrixXd& a = compute_mass_matrix(model, d);
   const Eigen::VectorXd& h_plus_g = compute_nonlinear_effects(model, d, v, options.gravity);
   link_jacobian(model, d, ee, data.j_p);
+  estimate_external_torque(options.limits, data, v, a, h_plus_g, dt);
   primary_task(model, ee, options, data, v, a, h_plus_g);
 
   ProjectorOptions projector_options = options.projector_options;
@@ -482,6 +557,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau = data.tau_base + data.rate_scale * data.tau_step;
   data.tau_avoidance = data.tau - data.tau_task - data.tau_damping - data.tau_brake;
   data.tau_avoidance_previous = data.tau_avoidance;
+  override_task(model, options.limits, data, v, a, h_plus_g);
   clamp_torque(model, options, data, dt);
 }
 

@@ -81,6 +81,13 @@ struct JointLimitOptions {
   /// rad/s², braking deceleration assumed by the position bound where no acceleration limit
   /// is given.
   double braking = 5.0;
+  /// s, time constant of the external-torque estimate the bounds predict the plant with (the
+  /// FCI's tau_ext_hat_filtered); 0: the bounds trust the controller's model alone.
+  double external_torque_filter = 0.005;
+  /// Fraction of the velocity limit beyond which the joint limits override the task (in the
+  /// joint space, moving the end effector); 0: off. Above velocity_fraction, so that it acts
+  /// only where a push or a model error overwhelms the null-space bounds.
+  double override_fraction = 0.97;
 };
 
 /// Whether the end-effector task may yield to avoidance.
@@ -197,6 +204,13 @@ struct ControllerData {
   Eigen::VectorXd tau_previous;
   Eigen::VectorXd tau_avoidance_previous;  ///< avoidance torque applied at the last tick, N·m
   Eigen::VectorXd tau_posture;  ///< the posture task's torque this tick asked for, N·m (0: off)
+  /// τ̂_ext, N·m: the torque the plant received beyond the last command, as the model sees it
+  /// (contacts, model error), low-pass filtered; 0 until two ticks are seen.
+  Eigen::VectorXd tau_external;
+  Eigen::VectorXd v_previous;    ///< q̇ at the last tick, rad/s (for τ̂_ext)
+  Eigen::VectorXd tau_override;  ///< the joint limits' torque over the task this tick, N·m
+  long override_ticks = 0;       ///< ticks in which the joint limits overrode the task
+  bool has_previous = false;     ///< v_previous holds a tick
   // Scratch.
   Eigen::MatrixXd j_p, j_s;
   Eigen::RowVectorXd j_n;  ///< nᵀ J_S of the critical pair (safety priority)

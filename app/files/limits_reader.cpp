@@ -103,6 +103,12 @@ core::JointLimitOptions read_controller_limits(MapReader& controller, const Plan
   limits.torque_rate = number_or_off(r, "torque_rate", limits.torque_rate, 0.0, 1e6,
                                      "a torque rate in (0, 1e6] N m/s")
                            .value_or(0.0);
+  limits.external_torque_filter = number_or_off(r, "external_torque", limits.external_torque_filter,
+                                                0.0, 1.0, "a filter time constant in (0, 1] s")
+                                      .value_or(0.0);
+  limits.override_fraction = number_or_off(r, "override", limits.override_fraction, 0.0, 1.0,
+                                           "a fraction of the velocity limit in (0, 1]")
+                                 .value_or(0.0);
   limits.horizon = r.number(
       "horizon", std::max(limits.horizon, dt), [&](double x) { return x >= dt && x <= 1.0; },
       "a look-ahead in [dt, 1] s");

@@ -48,6 +48,7 @@ void put_limits(nlohmann::ordered_json& doc, const RunSummary& s) {
                            : nlohmann::ordered_json(nullptr);
   doc["task_yield_time_s"] = s.task_yield_time_s;
   doc["limit_scaled_steps"] = s.limit_scaled_steps;
+  doc["override_steps"] = s.override_steps;
 }
 
 // The posture task's parameters (issue 20), always the same keys (null when off) so that
@@ -352,6 +353,7 @@ const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoo
   posture_.observe(t, loop.q());
   if (control.activation > 0.0) summary_.task_yield_time_s += dt_;
   if (control.limit_scale < 1.0) ++summary_.limit_scaled_steps;
+  if (!control.tau_override.isZero(0.0)) ++summary_.override_steps;
   summary_.min_clearance_m = std::min(summary_.min_clearance_m, clearance);
   const bool near = clearance < rho0_;
   if (near) ++zone_steps_;

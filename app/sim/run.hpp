@@ -39,6 +39,7 @@ struct RunSummary {
   std::optional<Reflex> reflex;                 ///< the first limit a real arm would stop on
   double task_yield_time_s = 0.0;               ///< s with the task yielding (safety priority)
   long limit_scaled_steps = 0;                  ///< ticks where the limits scaled avoidance
+  long override_steps = 0;  ///< ticks where the joint limits overrode the task (a push, a hit)
   std::optional<double> min_quality;
   double duration_s = 0.0;
   long steps = 0;

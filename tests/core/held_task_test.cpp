@@ -117,8 +117,9 @@ TEST_F(HeldTask, LimitScaleKeepsAccelerationAndVelocityBounds) {
   options.limits.velocity = model.velocity_limits();
   options.limits.acceleration = Eigen::VectorXd(7);
   options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
-  options.limits.torque_rate = 0.0;  // this test is about the kinematic bounds
-  options.field.gain = 0.05;         // a field 25 times the Fig. 5 one
+  options.limits.torque_rate = 0.0;             // this test is about the kinematic bounds
+  options.limits.external_torque_filter = 0.0;  // its "plant" does not move between ticks
+  options.field.gain = 0.05;                    // a field 25 times the Fig. 5 one
   int scaled = 0, checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
     Eigen::VectorXd q = test::random_configuration(rng, model.lower_limits(), model.upper_limits());
@@ -155,6 +156,40 @@ TEST_F(HeldTask, LimitScaleKeepsAccelerationAndVelocityBounds) {
   // its position limit, say) the tick is counted in infeasible_ticks and not checked here.
   EXPECT_GT(scaled, 30);
   EXPECT_GT(checked, 100);
+}
+
+// τ̂_ext: on a plant that is the controller's own model plus a constant joint torque the
+// model does not know (q̈ = A⁻¹ (τ + τ_ext − h − g), explicit Euler), the estimate converges to
+// that torque at the filter's rate: after 40 time constants what is left is e⁻⁴⁰ of it and
+// what the change of h(q, q̇) over a step adds (the plant steps with the last tick's q̇); with
+// q held still here that is below 0.1 % of the torque.
+TEST_F(HeldTask, ExternalTorqueEstimateConvergesToTheUnknownTorque) {
+  options.torque_limits = model.effort_limits();
+  Eigen::VectorXd q = test::panda_ready();
+  hold_current_pose(model, ee, data, q);
+  reset_torque_history(model, options, data);
+  Eigen::VectorXd external(7);
+  external << 2.0, -1.5, 1.0, 0.5, -0.3, 0.2, 0.1;  // N·m
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  const double dt = 1e-3;
+  const int ticks = static_cast<int>(40 * options.limits.external_torque_filter / dt) + 1;
+  Data plant(model);
+  for (int k = 0; k < ticks; ++k) {
+    compute_control(model, ee, options, data, q, v, {}, dt);
+    forward_kinematics(model, plant, q);
+    const Eigen::VectorXd accel =
+        compute_mass_matrix(model, plant)
+            .llt()
+            .solve(data.tau + external - compute_nonlinear_effects(model, plant, v));
+    v += dt * accel;
+  }
+  compute_control(model, ee, options, data, q, v, {}, dt);  // sees the last step
+  EXPECT_TRUE(CompareMatrices(data.tau_external, external, 2e-3));
+  // Without the estimate the bounds see nothing of it.
+  options.limits.external_torque_filter = 0.0;
+  reset_torque_history(model, options, data);
+  compute_control(model, ee, options, data, q, v, {}, dt);
+  EXPECT_EQ(data.tau_external.norm(), 0.0);
 }
 
 // The inertia-shaped damping: at a pure self-motion velocity v (J_P v = 0) it adds exactly the
