@@ -13,6 +13,11 @@ option(NSQ_BUILD_TESTS "Build the unit and scenario tests" ON)
 option(NSQ_BUILD_BENCHMARKS "Build the Google Benchmark suite in tests/bench" OFF)
 option(NSQ_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+option(NSQ_BUILD_PYTHON "Build the Python module nsq (pybind11) and its tests" ON)
+# Debian's own interpreter, which has Debian's python3-* packages; the python3 first on PATH
+# may be another one.
+set(NSQ_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+
 option(NSQ_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
 if(NSQ_FUZZ)

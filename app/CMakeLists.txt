@@ -18,6 +18,7 @@ add_library(nsq_app
   # files/: the files users write (strict YAML, scenarios, sweeps, expectations, K_q)
   files/yaml_reader.cpp
   files/scenario.cpp
+  files/scenario_overrides.cpp
   files/limits_reader.cpp
   files/posture_reader.cpp
   files/sweep.cpp
@@ -54,4 +55,9 @@ target_compile_options(nsq PRIVATE ${NSQ_WARNINGS})
 if(NSQ_VIEWER_TEMPLATE)
   set_property(SOURCE report/replay_page.cpp APPEND PROPERTY COMPILE_DEFINITIONS
     NSQ_VIEWER_TEMPLATE="${NSQ_VIEWER_TEMPLATE}")
+endif()
+
+# The Python module `nsq` (optional: needs pybind11 and Python's headers).
+if(NSQ_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -12,6 +12,7 @@
 #include "app/cli/quality_map_cli.hpp"
 #include "app/cli/view_cli.hpp"
 #include "app/files/scenario.hpp"
+#include "app/files/scenario_overrides.hpp"
 #include "app/report/comparison_table.hpp"
 #include "app/report/plot.hpp"
 #include "app/sim/interrupt.hpp"
@@ -69,12 +70,28 @@ void print_figures(const std::vector<std::filesystem::path>& files) {
     std::cout << "wrote " << file.string() << "\n";
 }
 
+// The scenario `file` with the `--set KEY=VALUE` overrides of `sets` applied.
+nsq::app::Scenario load_with_overrides(const std::string& file,
+                                       const std::vector<std::string>& sets) {
+  std::vector<nsq::app::ScenarioOverride> overrides;
+  for (const std::string& set : sets)
+    overrides.push_back(nsq::app::parse_override(set));
+  return nsq::app::load_scenario(file, overrides);
+}
+
+void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
+  cmd->add_option("--set", sets,
+                  "Override a scenario key before it is checked: KEY=VALUE, KEY a dotted path "
+                  "(simulation.duration, obstacles.0.motion.velocity), VALUE YAML (repeatable)");
+}
+
 // What the command line gives the subcommands below, filled in by CLI11 while parsing.
 struct Arguments {
   nsq::app::InspectOptions inspect;
   std::vector<std::string> obstacle_meshes, obstacle_poses;
   std::vector<double> obstacle_scales;
   std::string validate_file;
+  std::vector<std::string> set;  // --set KEY=VALUE of validate, run and compare
   std::string run_file, run_mode = "projected", run_out;
   bool run_plot = false, run_view = false;
   std::string plot_format = "png";  // run --format, compare --format and plot --format
@@ -128,11 +145,12 @@ CLI::App* add_validate(CLI::App& cli, Arguments& a) {
   CLI::App* cmd =
       cli.add_subcommand("validate", "Read and check a scenario file without running it");
   cmd->add_option("file", a.validate_file, "Scenario file (YAML)")->required();
+  add_set_option(cmd, a.set);
   return cmd;
 }
 
 int run_validate(Arguments& a) {
-  const nsq::app::Scenario scenario = nsq::app::load_scenario(a.validate_file);
+  const nsq::app::Scenario scenario = load_with_overrides(a.validate_file, a.set);
   std::string modes;
   for (nsq::app::AvoidanceMode mode : scenario.avoidance.modes) {
     modes += (modes.empty() ? "" : ", ") + std::string(nsq::core::mode_name(mode));
@@ -161,6 +179,7 @@ CLI::App* add_run(CLI::App& cli, Arguments& a) {
   cmd->add_option("--out", a.run_out,
                   "Output folder (default out/<scenario name>); writes MODE/timeseries.csv "
                   "and MODE/summary.json");
+  add_set_option(cmd, a.set);
   cmd->add_flag("--plot", a.run_plot, "Also write figures (as nsq plot) into OUT/MODE/figures");
   cmd->add_flag("--view", a.run_view, "Also write OUT/MODE/replay.html (as nsq view)");
   cmd->add_option("--format", a.plot_format, "Figure format for --plot")
@@ -170,7 +189,7 @@ CLI::App* add_run(CLI::App& cli, Arguments& a) {
 }
 
 int run_run(Arguments& a) {
-  const nsq::app::Scenario scenario = nsq::app::load_scenario(a.run_file);
+  const nsq::app::Scenario scenario = load_with_overrides(a.run_file, a.set);
   const std::filesystem::path out = a.run_out.empty() ? "out/" + scenario.name : a.run_out;
   const nsq::core::AvoidanceMode mode = *nsq::core::parse_avoidance_mode(a.run_mode);
   nsq::app::RunOptions options;
@@ -194,6 +213,7 @@ CLI::App* add_compare(CLI::App& cli, Arguments& a) {
   cmd->add_option("--out", a.compare_out,
                   "Output folder (default out/<scenario name>); writes comparison.json "
                   "and MODE/{timeseries.csv,summary.json}");
+  add_set_option(cmd, a.set);
   cmd->add_flag("--plot", a.compare_plot,
                 "Also write figures (as nsq plot) into OUT/figures, modes on the same axes");
   cmd->add_flag("--view", a.compare_view, "Also write OUT/replay.html (as nsq view)");
@@ -204,7 +224,7 @@ CLI::App* add_compare(CLI::App& cli, Arguments& a) {
 }
 
 int run_compare(Arguments& a) {
-  const nsq::app::Scenario scenario = nsq::app::load_scenario(a.compare_file);
+  const nsq::app::Scenario scenario = load_with_overrides(a.compare_file, a.set);
   const std::filesystem::path out = a.compare_out.empty() ? "out/" + scenario.name : a.compare_out;
   std::vector<nsq::core::AvoidanceMode> modes = scenario.avoidance.modes;
   if (!a.compare_modes.empty()) modes = parse_modes(a.compare_modes);

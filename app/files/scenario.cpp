@@ -15,6 +15,7 @@
 #include "app/files/limits_reader.hpp"
 #include "app/files/posture_reader.hpp"
 #include "app/files/projector_stiffness.hpp"
+#include "app/files/scenario_overrides.hpp"
 #include "app/files/yaml_reader.hpp"
 #include "collision/scene.hpp"
 #include "core/model_perturbation.hpp"
@@ -623,15 +624,20 @@ Eigen::Vector3d ObstacleMotion::position(double t, const Eigen::Vector3d& initia
   return initial;
 }
 
-Scenario parse_scenario(const std::string& content, const std::filesystem::path& path,
-                        const FileLoaders& files) {
+namespace {
+
+// parse_scenario with overrides applied to the document (scenario_overrides.hpp).
+Scenario parse_with_overrides(const std::string& content, const std::filesystem::path& path,
+                              const FileLoaders& files,
+                              const std::vector<ScenarioOverride>& overrides) {
   const std::string file = path.string();
-  const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
+  YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
+  apply_overrides(root, overrides, file);
   const fs::path base = fs::absolute(path).parent_path();
 
   Scenario s;
   s.file = file;
-  s.content_hash = fnv1a_hex(content);
+  s.content_hash = fnv1a_hex(content + overrides_text(overrides));
   MapReader top(file, root, "");
   s.name = top.text("name", path.stem().string());
   if (s.name.empty()) top.fail_at_key("name", "expected a non-empty name");
@@ -649,8 +655,21 @@ Scenario parse_scenario(const std::string& content, const std::filesystem::path&
   return s;
 }
 
+}  // namespace
+
+Scenario parse_scenario(const std::string& content, const std::filesystem::path& path,
+                        const FileLoaders& files) {
+  return parse_with_overrides(content, path, files, {});
+}
+
 Scenario load_scenario(const std::filesystem::path& path, const FileLoaders& files) {
   return parse_scenario(yaml::read_small_file(path, "scenario", kMaxScenarioBytes), path, files);
+}
+
+Scenario load_scenario(const std::filesystem::path& path,
+                       const std::vector<ScenarioOverride>& overrides, const FileLoaders& files) {
+  return parse_with_overrides(yaml::read_small_file(path, "scenario", kMaxScenarioBytes), path,
+                              files, overrides);
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

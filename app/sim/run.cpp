@@ -445,9 +445,10 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   const long steps = std::lround(scenario.simulation.duration / dt);
   const long log_every = std::max(1L, std::lround(1.0 / (scenario.simulation.log_rate * dt)));
   const bool write = !options.out_dir.empty();
+  const bool log = write || options.timeseries != nullptr;  // the time series is kept
   ClosedLoop loop(scenario, mode);
   RunRecorder metrics(scenario, mode, steps, loop.control().tau_previous);
-  const long samples = write ? (steps + log_every - 1) / log_every : 0;
+  const long samples = log ? (steps + log_every - 1) / log_every : 0;
   TimeSeries series(scenario.model, loop.scene(), scenario.controller.tracking.enabled(), samples);
   std::optional<ReplayLog> replay;  // poses.csv and geometry.json, for nsq view
   if (write) replay.emplace(scenario, loop, samples);
@@ -455,17 +456,18 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   const auto started = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
     // A signal stops the run between ticks; nothing has been written yet.
-    if (k % 256 == 0) throw_if_interrupted();
+    if (k % 256 == 0) {
+      throw_if_interrupted();
+      if (options.between_ticks) options.between_ticks();
+    }
     const double t = k * dt;
     // One tick; the query on logged samples also finds every link's nearest obstacle (its
     // clearance column), the cut-off one the field's input.
     const bool sample = k % log_every == 0;
     loop.tick(sample);
     const core::LinkAvoidance* nearest = metrics.record(k, t, loop);
-    if (write && sample) {
-      series.append(t, loop, nearest);
-      replay->record(t);
-    }
+    if (log && sample) series.append(t, loop, nearest);
+    if (write && sample) replay->record(t);
   }
   const RunSummary summary = metrics.finish(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
@@ -478,6 +480,7 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
                           summary_json(summary, scenario).dump(2) + "\n");
     replay->write(options.out_dir);
   }
+  if (options.timeseries != nullptr) *options.timeseries = series.csv();
   return summary;
 }
 

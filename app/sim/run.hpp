@@ -3,6 +3,7 @@
 // the FCL scene and the controller every tick; a time series and a summary per run.
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -73,6 +74,12 @@ nlohmann::ordered_json summary_json(const RunSummary& summary, const Scenario& s
 struct RunOptions {
   /// Folder for this mode's timeseries.csv and summary.json; empty: write nothing.
   std::filesystem::path out_dir;
+  /// When set, receives the text of timeseries.csv, written to a file or not (the Python
+  /// module's time series).
+  std::string* timeseries = nullptr;
+  /// When set, called between ticks every 256 ticks, where the run polls for SIGINT; it may
+  /// throw to stop the run, which then writes nothing (the Python module's Ctrl-C check).
+  std::function<void()> between_ticks;
 };
 
 /// Runs every mode of `modes` in turn (each its own world and data), writing
