@@ -24,6 +24,11 @@ namespace {
 namespace fs = std::filesystem;
 using ScenarioPtr = std::shared_ptr<const app::Scenario>;
 
+// nsq.Scenario: a scenario read and checked, shared read-only by the runs made from it.
+struct ScenarioHandle {
+  ScenarioPtr scenario;
+};
+
 // nlohmann JSON as Python objects (dicts keep the key order).
 py::object to_python(const nlohmann::ordered_json& value) {
   switch (value.type()) {
@@ -155,8 +160,9 @@ RunResult run_mode(const app::Scenario& scenario, core::AvoidanceMode mode, cons
   return result;
 }
 
-py::dict compare(const ScenarioPtr& scenario, const py::object& modes, const py::object& out,
+py::dict compare(const ScenarioHandle& handle, const py::object& modes, const py::object& out,
                  bool timeseries) {
+  const ScenarioPtr& scenario = handle.scenario;
   const fs::path dir = out.is_none() ? fs::path() : fs::path(out.cast<std::string>());
   nlohmann::ordered_json comparison;  // comparison.json, as nsq compare writes it
   comparison["scenario"] = scenario->name;
@@ -166,7 +172,8 @@ py::dict compare(const ScenarioPtr& scenario, const py::object& modes, const py:
     const fs::path mode_dir = dir.empty() ? fs::path() : dir / core::mode_name(mode);
     RunResult result = run_mode(*scenario, mode, mode_dir, timeseries,
                                 &comparison["modes"][core::mode_name(mode)]);
-    results[py::str(result.mode)] = py::cast(std::move(result));
+    const py::str key(result.mode);
+    results[key] = py::cast(std::move(result));
   }
   if (!dir.empty()) app::write_file_atomically(dir / "comparison.json", comparison.dump(2) + "\n");
   return results;
@@ -246,10 +253,6 @@ py::list sweep(const std::string& file, int jobs, const py::object& out) {
   return rows;
 }
 
-// nsq.Scenario: a scenario read and checked, shared read-only by the runs made from it.
-struct ScenarioHandle {
-  ScenarioPtr scenario;
-};
 
 ScenarioHandle load_scenario(const std::string& path, const py::object& overrides) {
   const std::vector<app::ScenarioOverride> list = overrides_from(overrides);
