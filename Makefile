@@ -9,6 +9,7 @@ CMAKE_FLAGS ?=
 # Every Debian package the project needs to build, test and benchmark.
 DEBIAN_PACKAGES := \
   cmake g++ make pkg-config python3 python3-pykdl clang-format \
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib \
   libeigen3-dev liburdfdom-dev libconsole-bridge-dev \
   libbullet-dev libfcl-dev libccd-dev libassimp-dev \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
@@ -27,7 +28,7 @@ FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
 .PHONY: all deps configure build demo test test-unit test-scenario test-cluster test-sanitize \
-  fuzz bench format format-check clean
+  fuzz bench format format-check clean python python-install test-python
 
 all: build
 
@@ -56,6 +57,18 @@ demo: configure
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# The Python module `nsq` (pybind11) for Debian's /usr/bin/python3, in $(BUILD_DIR)/app/python:
+# PYTHONPATH=$(BUILD_DIR)/app/python /usr/bin/python3 -c "import nsq". python-install puts it in
+# that interpreter's site-packages (/usr/local/lib/python3.11/dist-packages).
+python: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target nsq_python
+
+python-install: python
+	cmake --install $(BUILD_DIR) --component python
+
+test-python: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -L python
 
 test-unit: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -L unit

@@ -34,7 +34,7 @@ target_compile_options(nsq_allocation_counter PRIVATE ${NSQ_WARNINGS})
 find_program(NSQ_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 if(NSQ_BUILD_TESTS)
-  foreach(dir core collision app crosscheck viewer)
+  foreach(dir core collision app crosscheck viewer python)
     add_subdirectory(${dir})
   endforeach()
   add_test(NAME assets.regenerate_byte_for_byte

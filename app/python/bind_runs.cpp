@@ -132,6 +132,12 @@ void check_python_signals() {
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
 }
 
+// True on Python's main thread, the only one its signal handlers run on (call with the GIL).
+bool on_main_thread() {
+  const py::module_ threading = py::module_::import("threading");
+  return threading.attr("current_thread")().is(threading.attr("main_thread")());
+}
+
 // nsq.RunResult: one run's summary (summary.json's dict) and time series.
 struct RunResult {
   std::string mode;
@@ -147,7 +153,8 @@ RunResult run_mode(const app::Scenario& scenario, core::AvoidanceMode mode, cons
   app::RunOptions options;
   options.out_dir = out;
   options.timeseries = timeseries ? &csv : nullptr;
-  options.between_ticks = check_python_signals;
+  // Only the main thread sees signals: runs in other threads never take the GIL back.
+  if (on_main_thread()) options.between_ticks = check_python_signals;
   std::optional<app::RunSummary> summary;
   {
     py::gil_scoped_release release;

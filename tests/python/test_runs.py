@@ -173,6 +173,23 @@ def test_threads_run_in_parallel_and_give_the_same_results():
             assert same_column(got.timeseries[name], values)
 
 
+def test_a_run_releases_the_gil():
+    """While a run ticks in another thread, this thread keeps running Python: the longest pause
+    between its steps is far shorter than the run (with the GIL held it would span the run)."""
+    scenario = nsq.load_scenario(FIG5)
+    done = []
+    worker = threading.Thread(target=lambda: done.append(nsq.run(scenario, "projected",
+                                                                  timeseries=False)))
+    stamps = []
+    worker.start()
+    while worker.is_alive():
+        stamps.append(time.perf_counter())
+    worker.join()
+    run_wall = done[0].summary["wall_time_s"]
+    longest_pause = max(np.diff(stamps)) if len(stamps) > 1 else math.inf
+    assert longest_pause < 0.5 * run_wall, (longest_pause, run_wall)
+
+
 INTERRUPTED_RUN = r"""
 import os, sys, time
 import nsq
