@@ -260,7 +260,6 @@ py::list sweep(const std::string& file, int jobs, const py::object& out) {
   return rows;
 }
 
-
 ScenarioHandle load_scenario(const std::string& path, const py::object& overrides) {
   const std::vector<app::ScenarioOverride> list = overrides_from(overrides);
   return {load_file(path, [&] {
@@ -279,9 +278,14 @@ py::list mode_names(const std::vector<core::AvoidanceMode>& modes) {
 void bind_scenario(py::module_& m) {
   using S = ScenarioHandle;
   py::class_<S>(m, "Scenario", "A scenario file, read and checked as `nsq validate` does.")
-      .def_property_readonly("name", [](const S& s) { return s.scenario->name; })
-      .def_property_readonly("file", [](const S& s) { return s.scenario->file; })
-      .def_property_readonly("description", [](const S& s) { return s.scenario->description; })
+      .def_property_readonly(
+          "name", [](const S& s) { return s.scenario->name; },
+          "The scenario's name (default: the file's stem).")
+      .def_property_readonly(
+          "file", [](const S& s) { return s.scenario->file; }, "The scenario file, as given.")
+      .def_property_readonly(
+          "description", [](const S& s) { return s.scenario->description; },
+          "The file's description.")
       .def_property_readonly(
           "content_hash", [](const S& s) { return s.scenario->content_hash; },
           "FNV-1a of the file's bytes (and the overrides), as summary.json's.")

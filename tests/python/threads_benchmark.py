@@ -24,9 +24,9 @@ def deterministic(result):
 
 
 def sequential(scenarios):
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     results = [nsq.run(s, "projected", timeseries=False) for s in scenarios]
-    return time.perf_counter() - start, results
+    return time.perf_counter() - start, time.process_time() - cpu, results
 
 
 def threaded(scenarios):
@@ -36,31 +36,34 @@ def threaded(scenarios):
         results[i] = nsq.run(scenarios[i], "projected", timeseries=False)
 
     threads = [threading.Thread(target=work, args=(i,)) for i in range(len(scenarios))]
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     for t in threads:
         t.start()
     for t in threads:
         t.join()
-    return time.perf_counter() - start, results
+    return time.perf_counter() - start, time.process_time() - cpu, results
 
 
 def main():
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 3
     scenarios = [nsq.load_scenario(path) for path in SCENARIOS]
     best_sequential = best_threaded = float("inf")
+    cpu_threaded = 0.0
     for _ in range(repeats):
-        t_seq, r_seq = sequential(scenarios)
-        t_thr, r_thr = threaded(scenarios)
+        t_seq, _, r_seq = sequential(scenarios)
+        t_thr, c_thr, r_thr = threaded(scenarios)
         if [deterministic(r) for r in r_seq] != [deterministic(r) for r in r_thr]:
             print("threads_benchmark: the threads' results differ from the sequential runs")
             return 1
         best_sequential = min(best_sequential, t_seq)
-        best_threaded = min(best_threaded, t_thr)
+        if t_thr < best_threaded:
+            best_threaded, cpu_threaded = t_thr, c_thr
     names = ", ".join(s.name for s in scenarios)
     print("two runs (%s, projected), best of %d on %d cores (load average %.1f):"
           % (names, repeats, os.cpu_count(), os.getloadavg()[0]))
     print("  one after the other  %.3f s" % best_sequential)
-    print("  two Python threads   %.3f s" % best_threaded)
+    print("  two Python threads   %.3f s (process CPU time %.3f s: %.2f cores busy)"
+          % (best_threaded, cpu_threaded, cpu_threaded / best_threaded))
     print("  speed-up             %.2fx" % (best_sequential / best_threaded))
     return 0
 
