@@ -247,7 +247,8 @@ py::list sweep(const std::string& file, int jobs, const py::object& out) {
     const app::BatchItem& item = items[runs[result.run].item];
     py::dict row, parameters;
     row["name"] = item.name;
-    row["mode"] = core::mode_name(*runs[result.run].mode);
+    const std::optional<core::AvoidanceMode>& mode = runs[result.run].mode;
+    row["mode"] = mode ? py::object(py::str(core::mode_name(*mode))) : py::none();
     row["status"] = app::status_name(result.status);
     row["error"] = result.error;
     for (size_t c = 0; c < columns.size(); ++c)

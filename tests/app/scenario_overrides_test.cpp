@@ -59,7 +59,7 @@ TEST(ScenarioOverrides, LaterOverridesWin) {
 TEST(ScenarioOverrides, OverriddenValuesAreCheckedAsTheFilesOwn) {
   EXPECT_NE(error_of({{"simulation.dt", "0"}}).find("simulation.dt: expected a step"),
             std::string::npos);
-  EXPECT_NE(error_of({{"simulation.durations", "1"}}).find("unknown key 'durations'"),
+  EXPECT_NE(error_of({{"simulation.durations", "1"}}).find("simulation.durations: unknown key"),
             std::string::npos);
   EXPECT_NE(error_of({{"robot.ee", "no_such_link"}}).find("robot.ee"), std::string::npos);
 }
