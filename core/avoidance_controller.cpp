@@ -148,6 +148,8 @@ ControllerData::ControllerData(const Model& model)
   tau_external = Eigen::VectorXd::Zero(n);
   tau_override = Eigen::VectorXd::Zero(n);
   v_previous = Eigen::VectorXd::Zero(n);
+  bias_previous = Eigen::VectorXd::Zero(n);
+  mass_previous = Eigen::MatrixXd::Zero(n, n);
   j_n = Eigen::RowVectorXd::Zero(n);
   for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
                              &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
@@ -329,7 +331,8 @@ void acceleration_bounds(const JointLimitOptions& limits, int i, double q, doubl
   if (std::isfinite(v_lo)) lo = std::max(lo, (v_lo - v) / t);
 }
 
-// τ̂_ext = A q̈ + h + g − τ_last with q̈ the change of the measured q̇ over the last period:
+// τ̂_ext = A q̈ + h + g − τ_last with q̈ the change of the measured q̇ over the last period and
+// A, h + g those of the state the period started from:
 // what the plant received beyond the command (a contact, a payload, a model error), filtered
 // to first order with the time constant `external_torque_filter` (the estimate a momentum
 // observer gives; Haddadin, De Luca & Albu-Schäffer, "Robot collisions: a survey on detection,
@@ -340,13 +343,16 @@ void estimate_external_torque(const JointLimitOptions& limits, ControllerData& d
                               const Eigen::VectorXd& h_plus_g, double dt) {
   if (!(limits.external_torque_filter > 0.0) || !(dt > 0.0)) return;
   if (data.has_previous) {
+    // The step the plant took from the last tick's state: its A and h + g, not this tick's.
     data.accel_step = (v - data.v_previous) / dt;
-    data.tau_step.noalias() = a * data.accel_step;
-    data.tau_step += h_plus_g - data.tau_previous;
+    data.tau_step.noalias() = data.mass_previous * data.accel_step;
+    data.tau_step += data.bias_previous - data.tau_previous;
     const double alpha = dt / (limits.external_torque_filter + dt);
     if (data.tau_step.allFinite()) data.tau_external += alpha * (data.tau_step - data.tau_external);
   }
   data.v_previous = v;
+  data.mass_previous = a;
+  data.bias_previous = h_plus_g;
   data.has_previous = true;
 }
 

@@ -207,10 +207,12 @@ struct ControllerData {
   /// τ̂_ext, N·m: the torque the plant received beyond the last command, as the model sees it
   /// (contacts, model error), low-pass filtered; 0 until two ticks are seen.
   Eigen::VectorXd tau_external;
-  Eigen::VectorXd v_previous;    ///< q̇ at the last tick, rad/s (for τ̂_ext)
-  Eigen::VectorXd tau_override;  ///< the joint limits' torque over the task this tick, N·m
-  long override_ticks = 0;       ///< ticks in which the joint limits overrode the task
-  bool has_previous = false;     ///< v_previous holds a tick
+  Eigen::VectorXd v_previous;     ///< q̇ at the last tick, rad/s (for τ̂_ext)
+  Eigen::MatrixXd mass_previous;  ///< A at the last tick (for τ̂_ext)
+  Eigen::VectorXd bias_previous;  ///< h + g at the last tick, N·m (for τ̂_ext)
+  Eigen::VectorXd tau_override;   ///< the joint limits' torque over the task this tick, N·m
+  long override_ticks = 0;        ///< ticks in which the joint limits overrode the task
+  bool has_previous = false;      ///< v_previous holds a tick
   // Scratch.
   Eigen::MatrixXd j_p, j_s;
   Eigen::RowVectorXd j_n;  ///< nᵀ J_S of the critical pair (safety priority)

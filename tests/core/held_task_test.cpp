@@ -159,10 +159,9 @@ TEST_F(HeldTask, LimitScaleKeepsAccelerationAndVelocityBounds) {
 }
 
 // τ̂_ext: on a plant that is the controller's own model plus a constant joint torque the
-// model does not know (q̈ = A⁻¹ (τ + τ_ext − h − g), explicit Euler), the estimate converges to
-// that torque at the filter's rate: after 40 time constants what is left is e⁻⁴⁰ of it and
-// what the change of h(q, q̇) over a step adds (the plant steps with the last tick's q̇); with
-// q held still here that is below 0.1 % of the torque.
+// model does not know (q̈ = A⁻¹ (τ + τ_ext − h − g) at the state a step starts from, explicit
+// Euler), the estimate converges to that torque at the filter's rate: after 40 time constants
+// what is left is e⁻⁴⁰ of it.
 TEST_F(HeldTask, ExternalTorqueEstimateConvergesToTheUnknownTorque) {
   options.torque_limits = model.effort_limits();
   Eigen::VectorXd q = test::panda_ready();
@@ -184,7 +183,7 @@ TEST_F(HeldTask, ExternalTorqueEstimateConvergesToTheUnknownTorque) {
     v += dt * accel;
   }
   compute_control(model, ee, options, data, q, v, {}, dt);  // sees the last step
-  EXPECT_TRUE(CompareMatrices(data.tau_external, external, 2e-3));
+  EXPECT_TRUE(CompareMatrices(data.tau_external, external, 1e-9));
   // Without the estimate the bounds see nothing of it.
   options.limits.external_torque_filter = 0.0;
   reset_torque_history(model, options, data);
