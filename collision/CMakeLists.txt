@@ -4,6 +4,7 @@ add_library(nsq_collision
   convex_decomposition.cpp
   geometry.cpp
   scene.cpp
+  capsule_fit.cpp
 )
 add_library(nsq::collision ALIAS nsq_collision)
 target_include_directories(nsq_collision PUBLIC ${PROJECT_SOURCE_DIR})

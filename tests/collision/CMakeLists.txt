@@ -12,3 +12,4 @@ nsq_add_unit_test(collision_bullet_crosscheck_test SOURCES bullet_crosscheck_tes
   LIBS nsq::collision nsq_bullet)
 nsq_add_unit_test(collision_scene_culling_test SOURCES scene_culling_test.cpp
   LIBS nsq::collision nsq::core)
+nsq_add_unit_test(collision_capsule_fit_test SOURCES capsule_fit_test.cpp LIBS nsq::collision)
