@@ -16,6 +16,8 @@ DEBIAN_PACKAGES := \
   gnuplot-nox clang libclang-rt-14-dev \
   nodejs chromium \
   slurm-wlm munge
+# `make bench` only: the MuJoCo peer of the closed loop (BM_MuJoCoPeerTick).
+BENCH_PACKAGES := libmujoco-dev
 # npm: Debian's package, unless an npm is there already (NodeSource's nodejs ships its own and
 # conflicts with Debian's npm package).
 DEBIAN_PACKAGES += $(if $(shell command -v npm),,npm)
@@ -33,7 +35,7 @@ all: build
 
 deps:
 	@missing=""; \
-	for p in $(DEBIAN_PACKAGES); do \
+	for p in $(DEBIAN_PACKAGES) $(EXTRA_PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -90,10 +92,14 @@ fuzz: deps
 	tests/fuzz/run.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # Google Benchmark suite (tests/bench), Release, five repetitions of each benchmark (their
-# median is what README "Performance" quotes), results in $(BUILD_DIR)/bench.json.
+# median is what README "Performance" quotes), results in $(BUILD_DIR)/bench.json. It also
+# installs MuJoCo (BENCH_PACKAGES) and first checks that the MuJoCo peer does our tick's work
+# (mujoco_peer_test).
+bench: EXTRA_PACKAGES := $(BENCH_PACKAGES)
 bench: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DNSQ_BUILD_BENCHMARKS=ON $(CMAKE_FLAGS)
-	cmake --build $(BUILD_DIR) -j $(JOBS) --target nsq_bench
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target nsq_bench mujoco_peer_test
+	$(BUILD_DIR)/tests/bench/mujoco_peer_test
 	$(BUILD_DIR)/tests/bench/nsq_bench --benchmark_repetitions=5 --benchmark_display_aggregates_only=true \
 	  --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
 

@@ -28,6 +28,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "collision/capsule_fit.hpp"
+
 namespace nsq::app {
 namespace {
 
@@ -88,37 +90,57 @@ PrincipalInertia principal_inertia(const core::Inertial& inertial) {
   return result;
 }
 
-std::unique_ptr<btCollisionShape> make_shape(const core::CollisionGeometry& geometry) {
-  using Kind = core::CollisionGeometry::Kind;
+/// A link's collision shape and where it sits in the collision element's frame (a capsule
+/// found in a mesh need not be centred on the mesh frame's z axis).
+struct LinkShape {
   std::unique_ptr<btCollisionShape> shape;
-  switch (geometry.kind) {
-    case Kind::kMesh: {
-      collision::MeshLoadOptions options;
-      options.scale = geometry.mesh_scale;
-      const collision::TriangleMesh mesh = collision::load_mesh(geometry.mesh_path, options);
-      auto hull = std::make_unique<btConvexHullShape>(mesh.vertices.front().data(),
-                                                      static_cast<int>(mesh.vertices.size()),
-                                                      static_cast<int>(sizeof(Eigen::Vector3d)));
-      hull->optimizeConvexHull();
-      hull->setMargin(kShapeMargin);
-      hull->recalcLocalAabb();
-      shape = std::move(hull);
-      break;
+  Eigen::Isometry3d element_T_shape = Eigen::Isometry3d::Identity();
+};
+
+LinkShape mesh_shape(const core::CollisionGeometry& geometry, bool capsules) {
+  collision::MeshLoadOptions options;
+  options.scale = geometry.mesh_scale;
+  const collision::TriangleMesh mesh = collision::load_mesh(geometry.mesh_path, options);
+  LinkShape result;
+  if (capsules) {
+    if (const std::optional<collision::CapsuleFit> fit = collision::fit_capsule(mesh)) {
+      // btCapsuleShapeZ's height is the distance between the hemisphere centres; its margin
+      // is its radius, the surface exact.
+      result.shape = std::make_unique<btCapsuleShapeZ>(fit->radius, fit->length);
+      result.element_T_shape = fit->pose;
+      return result;
     }
+  }
+  auto hull = std::make_unique<btConvexHullShape>(mesh.vertices.front().data(),
+                                                  static_cast<int>(mesh.vertices.size()),
+                                                  static_cast<int>(sizeof(Eigen::Vector3d)));
+  hull->optimizeConvexHull();
+  hull->setMargin(kShapeMargin);
+  hull->recalcLocalAabb();
+  result.shape = std::move(hull);
+  return result;
+}
+
+LinkShape make_shape(const core::CollisionGeometry& geometry, bool capsules) {
+  using Kind = core::CollisionGeometry::Kind;
+  LinkShape result;
+  switch (geometry.kind) {
+    case Kind::kMesh:
+      return mesh_shape(geometry, capsules);
     case Kind::kBox:
-      shape = std::make_unique<btBoxShape>(to_bt(0.5 * geometry.box_size));
-      shape->setMargin(kShapeMargin);
+      result.shape = std::make_unique<btBoxShape>(to_bt(0.5 * geometry.box_size));
+      result.shape->setMargin(kShapeMargin);
       break;
     case Kind::kCylinder:
-      shape = std::make_unique<btCylinderShapeZ>(
+      result.shape = std::make_unique<btCylinderShapeZ>(
           btVector3(geometry.radius, geometry.radius, 0.5 * geometry.length));
-      shape->setMargin(kShapeMargin);
+      result.shape->setMargin(kShapeMargin);
       break;
     case Kind::kSphere:
-      shape = std::make_unique<btSphereShape>(geometry.radius);  // its margin is its radius
+      result.shape = std::make_unique<btSphereShape>(geometry.radius);  // margin = its radius
       break;
   }
-  return shape;
+  return result;
 }
 
 // Counts the broadphase pairs Bullet creates (its pair cache calls the "ghost" callback for
@@ -254,9 +276,11 @@ void World::Impl::build_colliders() {
         link.joint >= 0 ? joint_T_com[link.joint].inverse() : Eigen::Isometry3d::Identity();
     Collider& collider = colliders[link.joint + 1];
     for (const core::CollisionGeometry& geometry : link.collisions) {
-      child_shapes.push_back(make_shape(geometry));
-      collider.compound->addChildShape(to_bt(com_T_joint * link.placement * geometry.origin),
-                                       child_shapes.back().get());
+      LinkShape shape = make_shape(geometry, options.capsule_links);
+      child_shapes.push_back(std::move(shape.shape));
+      collider.compound->addChildShape(
+          to_bt(com_T_joint * link.placement * geometry.origin * shape.element_T_shape),
+          child_shapes.back().get());
       collider.child_link.push_back(l);
     }
   }

@@ -25,6 +25,11 @@ struct WorldOptions {
   /// 0: rigid.
   double contact_stiffness = 5e3;
   double contact_damping = 500.0;
+  /// A link mesh that tessellates a capsule (collision::fit_capsule: the shipped arms' are)
+  /// becomes Bullet's capsule shape, whose contact costs a fraction of the 290-vertex hull's
+  /// and lies on the capsule the mesh approximates (at most 1.2 mm outside the hull for the
+  /// Panda). false: every link mesh is its convex hull.
+  bool capsule_links = true;
 };
 
 /// One arm–obstacle contact point after a step.
@@ -41,7 +46,8 @@ class World {
  public:
   /// Builds the arm from `model` (kept by reference: it must outlive the world). Link collision
   /// geometry comes from the model's collision elements (meshes through collision::load_mesh,
-  /// primitives as Bullet primitives). Throws collision::MeshError for unusable meshes.
+  /// as capsules or convex hulls, see WorldOptions::capsule_links; primitives as Bullet
+  /// primitives). Throws collision::MeshError for unusable meshes.
   explicit World(const core::Model& model, const WorldOptions& options = {});
   ~World();
   World(const World&) = delete;
