@@ -13,6 +13,7 @@
 #include "collision/convex_hull.hpp"
 #include "core/avoidance_controller.hpp"
 #include "core/dynamics.hpp"
+#include "core/kinematics.hpp"
 
 namespace {
 
@@ -44,6 +45,33 @@ void BM_BulletStep(benchmark::State& state) {
   state.counters["contacts"] = static_cast<double>(world.contacts().size());
 }
 BENCHMARK(BM_BulletStep);
+
+// One Bullet step with the sphere pressed 5 mm into link 4's side (a contact every step),
+// the link meshes as Bullet capsules (/1, WorldOptions::capsule_links) or as their 290-vertex
+// convex hulls (/0, the default): what the capsule saves a tick that touches.
+void BM_BulletStepTouching(benchmark::State& state) {
+  const app::Scenario& scenario = bench::three_obstacles();
+  const core::Model& model = scenario.model;
+  app::WorldOptions options;
+  options.time_step = scenario.simulation.dt;
+  options.capsule_links = state.range(0) != 0;
+  app::World world(model, options);
+  core::Data data(model);
+  core::forward_kinematics(model, data, scenario.robot.q0);
+  const Eigen::Isometry3d link4 = core::link_pose(model, data, model.link_index("panda_link4"));
+  const collision::TriangleMesh& sphere = scenario.obstacles[0].mesh;  // 5 cm, 642 vertices
+  world.add_obstacle(sphere, link4 * Eigen::Translation3d(0.06 + 0.05 - 0.005, 0, 0.02), true);
+  const Eigen::VectorXd tau = core::compute_gravity(model, data, scenario.simulation.gravity);
+  long ticks = 0, contacts = 0;
+  constexpr long kTicksPerPress = 20;  // restarted before the contact pushes the arm away
+  for (auto _ : state) {
+    if (ticks++ % kTicksPerPress == 0) world.set_state(scenario.robot.q0, scenario.robot.v0);
+    world.step(tau);
+    contacts += static_cast<long>(world.contacts().size());
+  }
+  state.counters["contacts"] = static_cast<double>(contacts) / static_cast<double>(ticks);
+}
+BENCHMARK(BM_BulletStepTouching)->Arg(0)->Arg(1);
 
 // Everything the controller does in a tick with the setting's link–obstacle pairs within ρ_0
 // (kinematics, dynamics, J̇_P q̇, projector, NSQ per active pair, field, the joint-limit and
