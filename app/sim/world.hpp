@@ -28,7 +28,7 @@ struct WorldOptions {
   /// A link mesh that tessellates a capsule (collision::fit_capsule: the shipped arms' are)
   /// becomes Bullet's capsule shape, on the capsule the mesh approximates (at most 1.2 mm
   /// outside the hull for the Panda). Off by default: FCL measures the hull, and Bullet's
-  /// contacts should describe the same body (DESIGN.md §3); a touching step costs 12 % less
+  /// contacts should describe the same body (DESIGN.md §3); a touching step costs 12–24 % less
   /// with it (BM_BulletStepTouching), and on approach_directions.yaml 33 of 216 contact runs
   /// change. false: every link mesh is its convex hull.
   bool capsule_links = false;
