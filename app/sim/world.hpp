@@ -25,6 +25,13 @@ struct WorldOptions {
   /// 0: rigid.
   double contact_stiffness = 5e3;
   double contact_damping = 500.0;
+  /// A link mesh that tessellates a capsule (collision::fit_capsule: the shipped arms' are)
+  /// becomes Bullet's capsule shape, on the capsule the mesh approximates (at most 1.2 mm
+  /// outside the hull for the Panda). Off by default: FCL measures the hull, and Bullet's
+  /// contacts should describe the same body (DESIGN.md §3); a touching step costs 12–24 % less
+  /// with it (BM_BulletStepTouching), and on approach_directions.yaml 33 of 216 contact runs
+  /// change. false: every link mesh is its convex hull.
+  bool capsule_links = false;
 };
 
 /// One arm–obstacle contact point after a step.
@@ -41,7 +48,8 @@ class World {
  public:
   /// Builds the arm from `model` (kept by reference: it must outlive the world). Link collision
   /// geometry comes from the model's collision elements (meshes through collision::load_mesh,
-  /// primitives as Bullet primitives). Throws collision::MeshError for unusable meshes.
+  /// as capsules or convex hulls, see WorldOptions::capsule_links; primitives as Bullet
+  /// primitives). Throws collision::MeshError for unusable meshes.
   explicit World(const core::Model& model, const WorldOptions& options = {});
   ~World();
   World(const World&) = delete;
