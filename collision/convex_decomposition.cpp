@@ -1,5 +1,7 @@
 #include "collision/convex_decomposition.hpp"
 
+#include "collision/surface_distance.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -50,7 +52,7 @@ double polygon_area(const Polygon& polygon) {
 class Decomposer {
  public:
   Decomposer(const TriangleMesh& mesh, const DecompositionOptions& options)
-      : mesh_(mesh), options_(options) {
+      : mesh_(mesh), options_(options), surface_(mesh) {
     const double diagonal = (mesh.max_corner() - mesh.min_corner()).norm();
     eps_ = 1e-9 * diagonal;
     // A corner of three cut planes that lies on the surface is already a polygon point, up to
@@ -96,19 +98,6 @@ class Decomposer {
     if (upper.points.size() >= 3 && polygon_area(upper) > min_area_) above.push_back(upper);
   }
 
-  // Generalised winding number of the mesh around `x`: 1 inside the solid, 0 outside.
-  double winding_number(const Eigen::Vector3d& x) const {
-    double solid_angle = 0.0;
-    for (const Eigen::Vector3i& t : mesh_.triangles) {
-      const Eigen::Vector3d a = mesh_.vertices[t[0]] - x, b = mesh_.vertices[t[1]] - x,
-                            c = mesh_.vertices[t[2]] - x;
-      const double la = a.norm(), lb = b.norm(), lc = c.norm();
-      solid_angle += 2.0 * std::atan2(a.dot(b.cross(c)),
-                                      la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
-    }
-    return solid_angle / (4.0 * M_PI);
-  }
-
   // Points where three of the piece's cut planes meet inside the piece.
   void add_cut_corners(const Piece& piece) const {
     const int n = static_cast<int>(piece.cuts.size());
@@ -124,8 +113,7 @@ class Decomposer {
           bool inside = true;
           for (const Plane& cut : piece.cuts)
             inside = inside && cut.normal.dot(x) - cut.offset <= eps_;
-          // The winding number is 1 inside, 0 outside and 1/2 on the surface.
-          if (!inside || winding_number(x) < 0.75) continue;
+          if (!inside || !surface_.inside(x)) continue;
           points_.push_back(x);
         }
       }
@@ -294,6 +282,7 @@ class Decomposer {
  private:
   const TriangleMesh& mesh_;
   DecompositionOptions options_;
+  SurfaceDistance surface_;  // inside test of cut corners (ray parity)
   double eps_ = 0.0;
   double weld_ = 0.0;
   double min_area_ = 0.0;

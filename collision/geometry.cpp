@@ -78,6 +78,7 @@ struct Geometry::Impl {
   double concavity = 0.0;
   Eigen::AlignedBox3d bounds;
   std::string description;
+  std::shared_ptr<const PreparedMesh> prepared;
 };
 
 using internal::Part;
@@ -493,9 +494,10 @@ void require_positive(double value, const char* what) {
 }
 
 // Adjacency, seeds and bounds of a convex part from its hull.
-Part convex_part(const ConvexHull& hull) {
+Part convex_part(const ConvexHull& hull, double margin = 0.0) {
   Part part;
   part.core = Part::Core::kConvex;
+  part.margin = margin;
   part.vertices = hull.vertices;
   const int n = static_cast<int>(hull.vertices.size());
   std::vector<std::vector<int>> neighbours(n);
@@ -659,31 +661,32 @@ Geometry::Geometry(const Shape& shape, const GeometryOptions& options)
     }
     case Shape::Kind::kMesh: {
       const TriangleMesh& mesh = shape.mesh;
-      const std::string source = mesh.source.empty() ? std::string("mesh") : mesh.source;
-      try {
-        if (is_convex(mesh, options.convexity_tolerance)) {
-          g.parts.push_back(convex_part(convex_hull(mesh.vertices)));
-          g.description =
-              "convex mesh (" + std::to_string(g.parts[0].vertices.size()) + " hull vertices)";
-        } else if (options.non_convex == NonConvexMesh::kBvh) {
-          g.convex = false;
-          g.parts.push_back(bvh_part(mesh));
-          g.description =
-              "non-convex mesh as a BVH (" + std::to_string(mesh.triangles.size()) + " triangles)";
-        } else {
-          g.convex = false;
-          const ConvexDecomposition parts = convex_decomposition(mesh, options.decomposition);
-          for (const ConvexHull& hull : parts.parts)
-            g.parts.push_back(convex_part(hull));
-          g.concavity = parts.concavity;
-          std::ostringstream text;
-          text << "non-convex mesh in " << parts.parts.size() << " convex parts (concavity "
-               << parts.concavity * 1e3 << " mm)";
-          g.description = text.str();
-        }
-      } catch (const DegenerateHullError& error) {
-        throw MeshError(source + ": cannot make collision geometry: " + error.what());
+      if (options.non_convex == NonConvexMesh::kBvh &&
+          !is_convex(mesh, options.preparation.convexity_tolerance)) {
+        g.convex = false;
+        g.parts.push_back(bvh_part(mesh));
+        g.description =
+            "non-convex mesh as a BVH (" + std::to_string(mesh.triangles.size()) + " triangles)";
+        break;
       }
+      g.prepared = prepare_mesh(mesh, options.preparation);
+      const PreparedMesh& p = *g.prepared;
+      for (size_t i = 0; i < p.parts.size(); ++i)
+        g.parts.push_back(convex_part(p.parts[i], p.margins[i]));
+      g.convex = p.kind == PreparedMesh::Kind::kConvex;
+      g.concavity = p.concavity_bound;
+      std::ostringstream text;
+      if (g.convex) {
+        text << "convex mesh (" << g.parts[0].vertices.size() << " hull vertices)";
+      } else {
+        text << "non-convex mesh in " << p.parts.size() << " convex parts (" << p.decomposer
+             << ", concavity bound " << p.concavity_bound * 1e3 << " mm)";
+      }
+      if (p.simplified) {
+        text << ", simplified from " << p.source_triangles << " to " << p.mesh.triangles.size()
+             << " triangles (error " << p.simplification_error * 1e3 << " mm)";
+      }
+      g.description = text.str();
       break;
     }
   }
@@ -707,6 +710,10 @@ bool Geometry::convex() const {
 
 double Geometry::concavity() const {
   return impl_->concavity;
+}
+
+const PreparedMesh* Geometry::preparation() const {
+  return impl_->prepared.get();
 }
 
 Eigen::AlignedBox3d Geometry::bounds() const {

@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "collision/convex_decomposition.hpp"
 #include "collision/mesh.hpp"
+#include "collision/mesh_preparation.hpp"
 
 namespace nsq::collision {
 
@@ -46,11 +46,9 @@ struct Shape {
 enum class NonConvexMesh { kConvexDecomposition, kBvh };
 
 struct GeometryOptions {
-  /// A mesh is convex when is_convex(mesh, convexity_tolerance) holds: no vertex lies more than
-  /// this fraction of the bounding-box diagonal in front of a triangle's plane.
-  double convexity_tolerance = kConvexityTolerance;
   NonConvexMesh non_convex = NonConvexMesh::kConvexDecomposition;
-  DecompositionOptions decomposition;  ///< for NonConvexMesh::kConvexDecomposition
+  /// How a mesh becomes convex parts (convexity test, decomposer, simplification, cache).
+  PreparationOptions preparation;
 };
 
 struct SignedDistance;
@@ -73,8 +71,11 @@ class Geometry {
   int part_count() const;
   /// True for a primitive and for a mesh classified convex.
   bool convex() const;
-  /// m: how far the decomposition's hulls may reach beyond the mesh (0 unless decomposed).
+  /// m: how far the parts may reach beyond the mesh (PreparedMesh::concavity_bound; 0 for a
+  /// primitive or a BVH).
   double concavity() const;
+  /// The mesh's preparation (null for a primitive or a BVH).
+  const PreparedMesh* preparation() const;
   /// Axis-aligned bounds in the body frame, m.
   Eigen::AlignedBox3d bounds() const;
   /// A short human-readable description, e.g. "convex mesh (642 vertices)".

@@ -1,5 +1,7 @@
 #include "collision/mesh.hpp"
 
+#include "collision/convex_hull.hpp"
+
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -76,16 +78,43 @@ double TriangleMesh::volume() const {
 }
 
 double convexity_defect(const TriangleMesh& mesh) {
+  // The largest n·v over the vertices is the largest over their hull's vertices, found by hill
+  // climbing over the hull's edges (on a convex polytope a local maximum is global).
+  ConvexHull hull;
+  try {
+    hull = convex_hull(mesh.vertices);
+  } catch (const DegenerateHullError&) {
+    hull.vertices = mesh.vertices;  // flat: every vertex, each its own neighbour list below
+  }
+  const int n = static_cast<int>(hull.vertices.size());
+  std::vector<std::vector<int>> neighbours(n);
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    for (int e = 0; e < 3; ++e)
+      neighbours[t[e]].push_back(t[(e + 1) % 3]);
+  }
+  const bool walk = !hull.triangles.empty();
+  int start = 0;
   double defect = 0.0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
     const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    const Eigen::Vector3d n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
-    const double length = n.norm();
+    const Eigen::Vector3d normal = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+    const double length = normal.norm();
     if (length == 0.0) continue;
-    const Eigen::Vector3d unit = n / length;
-    for (const Eigen::Vector3d& v : mesh.vertices) {
-      defect = std::max(defect, unit.dot(v - a));
+    const Eigen::Vector3d unit = normal / length;
+    double best = unit.dot(hull.vertices[start]);
+    if (walk) {
+      for (int current = -1; current != start;) {
+        current = start;
+        for (int next : neighbours[current]) {
+          const double value = unit.dot(hull.vertices[next]);
+          if (value > best) best = value, start = next;
+        }
+      }
+    } else {
+      for (const Eigen::Vector3d& v : hull.vertices)
+        best = std::max(best, unit.dot(v));
     }
+    defect = std::max(defect, best - unit.dot(a));
   }
   return defect;
 }
@@ -141,7 +170,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
   if (static_cast<long>(mesh.triangles.size()) > options.max_triangles) {
     throw fail("it has " + std::to_string(mesh.triangles.size()) +
                " triangles, more than the limit of " + std::to_string(options.max_triangles) +
-               ": simplify it (a collision mesh needs hundreds)");
+               " (nsq simplifies large meshes itself, but not beyond this)");
   }
   for (const Eigen::Vector3d& v : mesh.vertices) {
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");

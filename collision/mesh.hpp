@@ -33,13 +33,12 @@ struct TriangleMesh {
 
 struct MeshLoadOptions {
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< applied per axis to every vertex
-  /// Larger files are refused before parsing (bytes): 16 MiB holds a binary STL of 335 000
-  /// triangles, far more than max_triangles, and parses in about a second.
-  std::uintmax_t max_file_bytes = 16ull << 20;
-  /// Meshes with more triangles are refused (simplify them first): the convexity test and the
-  /// convex decomposition grow faster than linearly with the count, and a collision mesh needs
-  /// hundreds, not hundreds of thousands (the shipped ones have under 600).
-  int max_triangles = 20000;
+  /// Larger files are refused before parsing (bytes): 256 MiB holds a binary STL of 5 million
+  /// triangles or an OBJ of about 10⁶, so that max_triangles is the limit that speaks.
+  std::uintmax_t max_file_bytes = 256ull << 20;
+  /// Meshes with more triangles are refused. Up to this many load; meshes above
+  /// PreparationOptions::simplify_above are simplified before they are decomposed.
+  int max_triangles = 1000000;
 };
 
 /// Loads every mesh of a file assimp reads (OBJ, STL, DAE, PLY, ...), with node transforms
@@ -50,6 +49,8 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
 
 /// How far the mesh is from bounding a convex solid, m: the largest distance by which a vertex
 /// lies in front of (outside) the plane of a triangle; 0 (up to rounding) for a convex mesh.
+/// Each triangle's farthest vertex is found by a walk over the vertices' convex hull, so this
+/// costs O(n log n) rather than O(n²).
 double convexity_defect(const TriangleMesh& mesh);
 
 /// The relative tolerance of is_convex: assimp stores vertices in single precision, so a convex

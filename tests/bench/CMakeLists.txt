@@ -6,3 +6,10 @@ target_link_libraries(nsq_bench PRIVATE nsq::app nsq::collision nsq::core
   benchmark::benchmark_main)
 target_compile_definitions(nsq_bench PRIVATE NSQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(nsq_bench PRIVATE ${NSQ_WARNINGS})
+
+# The decomposition comparison (README, "Obstacle meshes"): prints a table, times nothing else.
+add_executable(nsq_decomposition_compare decomposition_compare.cpp)
+target_link_libraries(nsq_decomposition_compare PRIVATE nsq::collision)
+target_include_directories(nsq_decomposition_compare PRIVATE ${PROJECT_SOURCE_DIR}/tests/collision)
+target_compile_definitions(nsq_decomposition_compare PRIVATE NSQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(nsq_decomposition_compare PRIVATE ${NSQ_WARNINGS})
