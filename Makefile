@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 DEBIAN_PACKAGES := \
   cmake g++ make pkg-config python3 python3-pykdl clang-format \
   libeigen3-dev liburdfdom-dev libconsole-bridge-dev \
-  libbullet-dev libfcl-dev libccd-dev libassimp-dev \
+  libbullet-dev libbullet-extras-dev libfcl-dev libccd-dev libassimp-dev libmeshoptimizer-dev libqhull-dev \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   gnuplot-nox clang libclang-rt-14-dev

@@ -3,6 +3,7 @@ add_library(nsq_app
   inspect.cpp
   inspect_point.cpp
   inspect_distances.cpp
+  obstacle_preparation_json.cpp
   scenario.cpp
   run.cpp
   closed_loop.cpp

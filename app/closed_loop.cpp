@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "collision/convex_hull.hpp"
+#include "collision/mesh_preparation.hpp"
 #include "core/kinematics.hpp"
 
 namespace nsq::app {
@@ -42,7 +43,11 @@ std::unique_ptr<World> make_world(const Scenario& scenario, std::vector<collisio
   auto world = std::make_unique<World>(scenario.model, world_options(scenario));
   for (const ObstacleSpec& obstacle : scenario.obstacles) {
     collision::TriangleMesh mesh = effective_mesh(obstacle);
-    world->add_obstacle(mesh, obstacle_pose(obstacle, 0.0), collision::is_convex(mesh));
+    // Bullet gets the mesh the FCL parts were made from (simplified when it is large); the
+    // preparation is made once per process and reused by the Scene below.
+    const auto prepared = collision::prepare_mesh(mesh);
+    world->add_obstacle(prepared->mesh, obstacle_pose(obstacle, 0.0),
+                        prepared->kind == collision::PreparedMesh::Kind::kConvex);
     shapes.push_back(collision::Shape::from_mesh(std::move(mesh)));
   }
   return world;

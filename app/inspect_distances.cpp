@@ -12,6 +12,7 @@
 
 #include "app/inspect_sections.hpp"
 #include "app/json_util.hpp"
+#include "app/obstacle_preparation_json.hpp"
 #include "collision/mesh.hpp"
 #include "collision/scene.hpp"
 #include "core/kinematics.hpp"
@@ -86,6 +87,7 @@ void report_distances(const InspectContext& context, nlohmann::json& doc, std::o
                          {"normal", vector_json(pair.normal_W)}});
   }
   doc["distances"] = distances;
+  doc["obstacles"] = obstacle_preparations(scene);
 
   text << "link-obstacle distances (signed, m, < 0 when interpenetrating; points in the base "
           "frame; normal from obstacle to link)\n";

@@ -14,7 +14,7 @@ namespace nsq::collision {
 
 struct ConcavityBoundOptions {
   /// m: the bound is at most this much above the largest distance actually found.
-  double tolerance = 2e-4;
+  double tolerance = 3e-4;
   /// Distance evaluations before giving up refining; the bound stays certified (it is the
   /// largest upper bound still open), only looser.
   int max_evaluations = 40000;

@@ -9,7 +9,7 @@
 namespace nsq::collision {
 
 struct HacdOptions {
-  double max_concavity = 2e-3;    ///< m: HACD's concavity limit for merging two clusters
+  double max_concavity = 3e-3;    ///< m: HACD's concavity limit for merging two clusters
   int min_clusters = 1;           ///< HACD does not merge below this many clusters
   double compacity_weight = 0.1;  ///< HACD's alpha (favours compact clusters)
 };

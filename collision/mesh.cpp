@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 namespace nsq::collision {
 namespace {
@@ -124,7 +126,7 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
   return convexity_defect(mesh) <= relative_tolerance * diagonal;
 }
 
-TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
   const std::string source = path.string();
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
   std::error_code error;
@@ -195,6 +197,41 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
   if ((extent.array() <= 1e-9 * extent.maxCoeff()).any()) {
     throw fail("degenerate: the mesh is flat (no extent along some axis)");
   }
+  return mesh;
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+  // The same file with the same options is read once per process (a run reads each link mesh
+  // for the checks, the physics and the distances; assimp clears a 16 MB buffer per OBJ file).
+  // The key holds the file's size and modification time, so an edited file is read again.
+  std::error_code error;
+  const auto bytes = fs::file_size(path, error);
+  const auto modified = fs::last_write_time(path, error);
+  if (error) return read_mesh(path, options);
+  std::string key = fs::absolute(path).lexically_normal().string();
+  const auto add = [&key](const void* data, size_t size) {
+    key.append(static_cast<const char*>(data), size);
+  };
+  add(&bytes, sizeof bytes);
+  const auto ticks = modified.time_since_epoch().count();
+  add(&ticks, sizeof ticks);
+  add(options.scale.data(), 3 * sizeof(double));
+  add(&options.max_file_bytes, sizeof options.max_file_bytes);
+  add(&options.max_triangles, sizeof options.max_triangles);
+  static std::mutex mutex;
+  static std::map<std::string, TriangleMesh> loaded;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = loaded.find(key);
+    if (found != loaded.end()) {
+      TriangleMesh copy = found->second;
+      copy.source = path.string();
+      return copy;
+    }
+  }
+  TriangleMesh mesh = read_mesh(path, options);
+  const std::lock_guard<std::mutex> lock(mutex);
+  loaded.emplace(key, mesh);
   return mesh;
 }
 

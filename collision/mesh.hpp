@@ -44,7 +44,8 @@ struct MeshLoadOptions {
 /// Loads every mesh of a file assimp reads (OBJ, STL, DAE, PLY, ...), with node transforms
 /// applied and identical vertices joined. Throws MeshError naming the file when it is missing,
 /// unreadable, empty, holds non-triangle primitives, has non-finite vertices, or is degenerate
-/// (no triangle with area, or no extent along some axis).
+/// (no triangle with area, or no extent along some axis). A file is read once per process and
+/// options (again when its size or modification time changes).
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
 /// How far the mesh is from bounding a convex solid, m: the largest distance by which a vertex

@@ -155,9 +155,14 @@ PreparedMesh compute(const TriangleMesh& mesh, const PreparationOptions& options
   p.margins.assign(p.parts.size(), 0.0);
   if (p.simplified && p.kind == PreparedMesh::Kind::kDecomposed)
     p.margins = cover_margins(p.parts, p.mesh, mesh);
-  // A boundary point of the grown parts lies within its margin of a hull's boundary.
-  p.concavity_bound = concavity_bound(p.parts, SurfaceDistance(mesh), options.bound).bound +
-                      *std::max_element(p.margins.begin(), p.margins.end());
+  if (p.kind == PreparedMesh::Kind::kConvex) {
+    // The hull of a mesh that bounds a convex solid up to its convexity defect.
+    p.concavity_bound = convexity_defect(mesh);
+  } else {
+    // A boundary point of the grown parts lies within its margin of a hull's boundary.
+    p.concavity_bound = concavity_bound(p.parts, SurfaceDistance(mesh), options.bound).bound +
+                        *std::max_element(p.margins.begin(), p.margins.end());
+  }
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   p.load_seconds = p.seconds;
   p.origin = "computed";

@@ -25,7 +25,7 @@ struct PreparationOptions {
   /// A mesh is convex when is_convex(mesh, convexity_tolerance) holds.
   double convexity_tolerance = kConvexityTolerance;
   Decomposer decomposer = Decomposer::kPlaneCut;
-  DecompositionOptions plane_cut{2e-3, 64};  ///< for Decomposer::kPlaneCut (m, parts)
+  DecompositionOptions plane_cut{3e-3, 64};  ///< for Decomposer::kPlaneCut (m, parts)
   HacdOptions hacd;                          ///< for Decomposer::kHacd
   /// Meshes with more triangles than this are simplified before they are decomposed.
   int simplify_above = 2500;
@@ -49,7 +49,8 @@ struct PreparedMesh {
   std::vector<double> margins;
   /// m: no point of the parts' union's boundary is farther than this from the original mesh's
   /// solid (concavity_bound), so a distance to the parts falls short of the distance to the
-  /// mesh by at most this much (for a body outside the parts).
+  /// mesh by at most this much (for a body outside the parts). For a convex mesh, its
+  /// convexity_defect.
   double concavity_bound = 0.0;
   /// m: SimplifiedMesh::error (0 when not simplified). The grown parts cover every triangle of
   /// the original mesh all the same (margins), and concavity_bound includes the growth.

@@ -12,6 +12,7 @@
 
 #include "bench_setting.hpp"
 #include "collision/scene.hpp"
+#include "dented_sphere.hpp"
 
 namespace {
 
@@ -80,7 +81,7 @@ void BM_SceneQueryAllPairs(benchmark::State& state) {
 BENCHMARK(BM_SceneQueryAllPairs)->Arg(1)->Arg(3);
 
 // The same query with the rock replaced by the (non-convex) torus 6.5 cm from link 3: its
-// 65-part decomposition dominates the query, which is why the setting leaves it out.
+// decomposition (40 parts) dominates the query, which is why the setting leaves it out.
 void BM_SceneQueryTorus(benchmark::State& state) {
   const app::Scenario& scenario = bench::three_obstacles();
   const std::vector<Eigen::Isometry3d> link_poses = bench::initial_link_poses(scenario);
@@ -93,6 +94,25 @@ void BM_SceneQueryTorus(benchmark::State& state) {
   scene_query(state, shapes, poses, scenario.controller.field.rho0);
 }
 BENCHMARK(BM_SceneQueryTorus)->Arg(3);
+
+// The query of BM_SceneQuery/1 with the sphere replaced by the non-convex dented sphere of
+// 2 000 triangles (tests/collision/dented_sphere.hpp) at half size (radius 5 cm, dents up to
+// 1 cm), prepared as every obstacle is (collision::prepare_mesh: plane-cut parts), at the
+// sphere's pose near link 4. README, "Obstacle meshes": at most 3 × BM_SceneQuery/1.
+void BM_SceneQueryDented(benchmark::State& state) {
+  const app::Scenario& scenario = bench::three_obstacles();
+  collision::TriangleMesh dented = test::dented_sphere(50, 21);
+  for (Eigen::Vector3d& v : dented.vertices)
+    v *= 0.5;
+  const std::vector<collision::Shape> shapes = {collision::Shape::from_mesh(dented)};
+  std::vector<Eigen::Isometry3d> poses = bench::initial_obstacle_poses(scenario);
+  poses.resize(1);
+  const collision::Geometry geometry(shapes[0]);
+  state.counters["parts"] = geometry.part_count();
+  state.counters["concavity_bound_mm"] = geometry.concavity() * 1e3;
+  scene_query(state, shapes, poses, scenario.controller.field.rho0);
+}
+BENCHMARK(BM_SceneQueryDented);
 
 // One pair: the link-4 capsule mesh against an obstacle 5 cm away.
 void pair(benchmark::State& state, const collision::Shape& obstacle,

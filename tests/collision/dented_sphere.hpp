@@ -5,6 +5,7 @@
 // command-line tests, built in memory for the unit tests.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -239,7 +239,8 @@ TEST(SignedDistance, PointInTheBracketsConcavityIsOutside) {
 TEST(SignedDistance, TorusHoleIsOutside) {
   const Geometry torus = mesh_geometry("assets/obstacles/torus.obj");
   EXPECT_FALSE(torus.convex());
-  EXPECT_LE(torus.concavity(), DecompositionOptions{}.max_concavity);
+  // The certified bound of the default preparation (plane-cut parts within 2 mm, README).
+  EXPECT_LE(torus.concavity(), 5e-3);
   const Geometry probe(Shape::sphere(0.01));
   // The tube's inner surface is 0.08 − 0.025 from the axis (0.3 mm less between the 32
   // rings); the parts' hulls may reach up to the concavity into the hole.
