@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <cmath>
 #include <map>
@@ -53,6 +54,27 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
   for (unsigned c = 0; c < node.mNumChildren; ++c) {
     collect(scene, *node.mChildren[c], world, scale, out, non_triangles, bad_indices, depth + 1);
   }
+}
+
+// Joins vertices at exactly the same position. assimp joins only vertices that agree in every
+// attribute, so a file with per-face normals (every STL, many OBJ exports) comes out as a
+// triangle soup; welded, its triangles share their edges, which simplification needs.
+void weld(TriangleMesh& mesh) {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<int> remap(mesh.vertices.size());
+  std::vector<Eigen::Vector3d> kept;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = mesh.vertices[v];
+    const auto [it, fresh] =
+        index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(kept.size()));
+    if (fresh) kept.push_back(p);
+    remap[v] = it->second;
+  }
+  for (Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k)
+      if (t[k] >= 0 && t[k] < static_cast<int>(remap.size())) t[k] = remap[t[k]];
+  }
+  mesh.vertices.swap(kept);
 }
 
 }  // namespace
@@ -178,6 +200,7 @@ static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadO
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }
 
+  weld(mesh);
   // Zero-area triangles carry no surface; drop them and keep count.
   const Eigen::Vector3d extent = mesh.max_corner() - mesh.min_corner();
   const double area_tolerance = 1e-14 * extent.squaredNorm();

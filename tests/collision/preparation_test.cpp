@@ -143,7 +143,7 @@ TEST(Preparation, CacheGivesBitIdenticalGeometry) {
   EXPECT_EQ(prepare_mesh(mesh, options).get(), loaded.get());
   // Other settings, other key.
   PreparationOptions other = options;
-  other.plane_cut.max_concavity = 3e-3;
+  other.plane_cut.max_concavity = 4e-3;
   EXPECT_NE(preparation_key(mesh, other), computed.key);
   ::unsetenv("NSQ_CACHE_DIR");
   fs::remove_all(folder);
@@ -186,17 +186,22 @@ TEST(Preparation, ConcurrentWritersDoNotCorruptTheCache) {
     }
     children.push_back(pid);
   }
-  int reads = 0;
-  for (int k = 0; k < 200; ++k) {
+  // Read while any writer runs.
+  int reads = 0, running = static_cast<int>(children.size());
+  while (running > 0) {
     PreparedMesh out;
-    if (!read_prepared(file, p.key, out)) continue;
-    ++reads;
-    EXPECT_TRUE(same_bytes(p, out));
-  }
-  for (pid_t pid : children) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    if (read_prepared(file, p.key, out)) {
+      ++reads;
+      EXPECT_TRUE(same_bytes(p, out));
+    }
+    for (pid_t& pid : children) {
+      int status = 0;
+      if (pid > 0 && ::waitpid(pid, &status, WNOHANG) == pid) {
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+        pid = -1;
+        --running;
+      }
+    }
   }
   PreparedMesh out;
   ASSERT_TRUE(read_prepared(file, p.key, out));
