@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -225,24 +226,22 @@ TEST_F(HostileInput, GeneratedHostileUrdfsAndMeshesFailCleanly) {
   expect_clean_failure({"inspect", huge_urdf.string(), "--q", kPandaQ}, huge_urdf.string(),
                        "more than the limit");
   const fs::path huge_mesh = write("huge.stl", "solid x\n");
-  fs::resize_file(huge_mesh, 200ull << 20);
+  fs::resize_file(huge_mesh, 300ull << 20);  // over the 256 MiB limit
   expect_scenario_fails(scenario_with_mesh(huge_mesh.string()), huge_mesh.string(),
                         "more than the limit");
 
-  // A valid mesh with more triangles than the limit (a fan of 30 000 around an apex); before the
-  // limit, the convexity test alone took about a minute at 100 000.
+  // A binary STL with one triangle more than the limit of 10^6 (its triangles all zero: the
+  // file is sparse and costs no disk); the count is refused before anything else is checked.
   {
-    std::string fan = "v 0 0 1\n";
-    const int count = 30000;
-    for (int i = 0; i < count; ++i) {
-      const double angle = 2 * M_PI * i / count;
-      fan +=
-          "v " + std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) + " 0\n";
+    const fs::path many = write("many_triangles.stl", std::string(80, 'b'));
+    {
+      std::ofstream out(many, std::ios::binary | std::ios::app);
+      const std::uint32_t count = 1000001;
+      out.write(reinterpret_cast<const char*>(&count), 4);
     }
-    for (int i = 0; i < count; ++i)
-      fan += "f 1 " + std::to_string(2 + i) + " " + std::to_string(2 + (i + 1) % count) + "\n";
-    const fs::path many = write("many_triangles.obj", fan);
-    expect_scenario_fails(scenario_with_mesh(many.string()), many.string(), "triangles, more than");
+    fs::resize_file(many, 84 + 50ull * 1000001);
+    expect_scenario_fails(scenario_with_mesh(many.string()), many.string(),
+                          "triangles, more than the limit of 1000000");
   }
 
   // XML nested 100 000 elements deep.
