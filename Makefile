@@ -13,7 +13,11 @@ DEBIAN_PACKAGES := \
   libbullet-dev libbullet-extras-dev libfcl-dev libccd-dev libassimp-dev libmeshoptimizer-dev libqhull-dev \
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  gnuplot-nox clang libclang-rt-14-dev
+  gnuplot-nox clang libclang-rt-14-dev \
+  nodejs chromium
+# npm: Debian's package, unless an npm is there already (NodeSource's nodejs ships its own and
+# conflicts with Debian's npm package).
+DEBIAN_PACKAGES += $(if $(shell command -v npm),,npm)
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -43,8 +47,10 @@ configure: deps
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The paper's avoidance experiment, projected against unprojected (outputs in out/).
-demo: build
+# The paper's avoidance experiment, projected against unprojected (outputs in out/). Builds the
+# nsq binary alone, not the tests.
+demo: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target nsq
 	$(BUILD_DIR)/app/nsq compare scenarios/paper/fig5_approach_link4.yaml
 
 test: build

@@ -604,9 +604,20 @@ Shape Shape::from_mesh(TriangleMesh mesh) {
   return shape;
 }
 
-Geometry::Geometry(const Shape& shape, const GeometryOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& g = *impl_;
+namespace {
+
+// A shape as collision parts: what Geometry::Impl holds, but for its bounds.
+struct ShapeParts {
+  std::vector<Part> parts;
+  bool convex = true;
+  double concavity = 0.0;
+  std::string description;
+  std::shared_ptr<const PreparedMesh> prepared;
+};
+
+// A sphere, capsule, box or cylinder: one part, its core and margin exact.
+ShapeParts primitive_parts(const Shape& shape) {
+  ShapeParts g;
   switch (shape.kind) {
     case Shape::Kind::kSphere: {
       require_positive(shape.radius, "sphere radius");
@@ -659,37 +670,57 @@ Geometry::Geometry(const Shape& shape, const GeometryOptions& options)
           "cylinder r " + std::to_string(shape.radius) + " l " + std::to_string(shape.length);
       break;
     }
-    case Shape::Kind::kMesh: {
-      const TriangleMesh& mesh = shape.mesh;
-      if (options.non_convex == NonConvexMesh::kBvh &&
-          !is_convex(mesh, options.preparation.convexity_tolerance)) {
-        g.convex = false;
-        g.parts.push_back(bvh_part(mesh));
-        g.description =
-            "non-convex mesh as a BVH (" + std::to_string(mesh.triangles.size()) + " triangles)";
-        break;
-      }
-      g.prepared = prepare_mesh(mesh, options.preparation);
-      const PreparedMesh& p = *g.prepared;
-      for (size_t i = 0; i < p.parts.size(); ++i)
-        g.parts.push_back(convex_part(p.parts[i], p.margins[i]));
-      g.convex = p.kind == PreparedMesh::Kind::kConvex;
-      g.concavity = p.concavity_bound;
-      std::ostringstream text;
-      if (g.convex) {
-        text << "convex mesh (" << g.parts[0].vertices.size() << " hull vertices)";
-      } else {
-        text << "non-convex mesh in " << p.parts.size() << " convex parts (" << p.decomposer
-             << ", concavity bound " << p.concavity_bound * 1e3 << " mm)";
-      }
-      if (p.simplified) {
-        text << ", simplified from " << p.source_triangles << " to " << p.mesh.triangles.size()
-             << " triangles (error " << p.simplification_error * 1e3 << " mm)";
-      }
-      g.description = text.str();
-      break;
-    }
+    case Shape::Kind::kMesh:
+      break;  // mesh_parts
   }
+  return g;
+}
+
+// A mesh: its hull when convex; otherwise a BVH of its triangles or the convex parts of its
+// preparation (prepare_mesh: decomposed, simplified when large, cached), as options say.
+ShapeParts mesh_parts(const TriangleMesh& mesh, const GeometryOptions& options) {
+  ShapeParts g;
+  if (options.non_convex == NonConvexMesh::kBvh &&
+      !is_convex(mesh, options.preparation.convexity_tolerance)) {
+    g.convex = false;
+    g.parts.push_back(bvh_part(mesh));
+    g.description =
+        "non-convex mesh as a BVH (" + std::to_string(mesh.triangles.size()) + " triangles)";
+    return g;
+  }
+  g.prepared = prepare_mesh(mesh, options.preparation);
+  const PreparedMesh& p = *g.prepared;
+  for (size_t i = 0; i < p.parts.size(); ++i)
+    g.parts.push_back(convex_part(p.parts[i], p.margins[i]));
+  g.convex = p.kind == PreparedMesh::Kind::kConvex;
+  g.concavity = p.concavity_bound;
+  std::ostringstream text;
+  if (g.convex) {
+    text << "convex mesh (" << g.parts[0].vertices.size() << " hull vertices)";
+  } else {
+    text << "non-convex mesh in " << p.parts.size() << " convex parts (" << p.decomposer
+         << ", concavity bound " << p.concavity_bound * 1e3 << " mm)";
+  }
+  if (p.simplified) {
+    text << ", simplified from " << p.source_triangles << " to " << p.mesh.triangles.size()
+         << " triangles (error " << p.simplification_error * 1e3 << " mm)";
+  }
+  g.description = text.str();
+  return g;
+}
+
+}  // namespace
+
+Geometry::Geometry(const Shape& shape, const GeometryOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& g = *impl_;
+  ShapeParts parts =
+      shape.kind == Shape::Kind::kMesh ? mesh_parts(shape.mesh, options) : primitive_parts(shape);
+  g.parts = std::move(parts.parts);
+  g.convex = parts.convex;
+  g.concavity = parts.concavity;
+  g.description = std::move(parts.description);
+  g.prepared = std::move(parts.prepared);
   for (const Part& part : g.parts) {
     g.bounds.extend(part.box_center - part.box_half);
     g.bounds.extend(part.box_center + part.box_half);

@@ -34,12 +34,19 @@ target_compile_options(nsq_allocation_counter PRIVATE ${NSQ_WARNINGS})
 find_program(NSQ_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 if(NSQ_BUILD_TESTS)
-  foreach(dir core collision app crosscheck)
+  foreach(dir core collision app crosscheck viewer)
     add_subdirectory(${dir})
   endforeach()
   add_test(NAME assets.regenerate_byte_for_byte
            COMMAND ${NSQ_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/assets/generate_assets.py --check)
   set_tests_properties(assets.regenerate_byte_for_byte PROPERTIES LABELS unit)
+  add_test(NAME assets.arms_regenerate_byte_for_byte
+           COMMAND ${NSQ_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/assets/generate_arms.py --check)
+  set_tests_properties(assets.arms_regenerate_byte_for_byte PROPERTIES LABELS unit)
+  add_test(NAME data.panda_hand_regenerate_byte_for_byte
+           COMMAND ${NSQ_SYSTEM_PYTHON}
+                   ${PROJECT_SOURCE_DIR}/tests/data/panda_hand/generate_hand_files.py --check)
+  set_tests_properties(data.panda_hand_regenerate_byte_for_byte PROPERTIES LABELS unit)
 endif()
 
 if(NSQ_BUILD_BENCHMARKS)

@@ -4,6 +4,8 @@ add_dependencies(app_inspect_test nsq)
 nsq_add_unit_test(app_scenario_test SOURCES scenario_test.cpp LIBS nsq::app)
 nsq_add_unit_test(app_inspect_point_test SOURCES inspect_point_test.cpp LIBS nsq::app nlohmann_json::nlohmann_json)
 add_dependencies(app_inspect_point_test nsq)
+nsq_add_unit_test(app_quality_map_test SOURCES quality_map_test.cpp LIBS nsq::app)
+add_dependencies(app_quality_map_test nsq)
 
 # Whole runs: label `scenario`.
 add_executable(app_run_test run_test.cpp)
@@ -55,3 +57,23 @@ add_dependencies(app_hostile_input_test nsq)
 # SIGINT and SIGTERM sent to running nsq processes.
 nsq_add_unit_test(app_interrupt_test SOURCES interrupt_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_interrupt_test nsq)
+
+# Issue 15: the Panda with its hand in the styles users have it, at the command's level.
+nsq_add_unit_test(app_robot_descriptions_test SOURCES robot_descriptions_test.cpp
+  LIBS nsq::app nlohmann_json::nlohmann_json)
+# Fig. 5 with the Panda carrying its hand (fingers locked): both modes complete, no contact.
+add_test(NAME scenario.fig5_panda_hand
+         COMMAND nsq check ${PROJECT_SOURCE_DIR}/tests/data/scenarios/fig5_panda_hand.yaml --jobs 1)
+set_tests_properties(scenario.fig5_panda_hand PROPERTIES LABELS scenario)
+nsq_add_unit_test(app_held_task_run_test SOURCES held_task_run_test.cpp LIBS nsq::app)
+
+# Issue 20: the null-space posture task on whole runs (the fly-bys): label `scenario`.
+add_executable(app_posture_run_test posture_run_test.cpp)
+target_link_libraries(app_posture_run_test PRIVATE nsq::app nsq_test_support GTest::gtest_main)
+target_compile_options(app_posture_run_test PRIVATE ${NSQ_WARNINGS})
+gtest_discover_tests(app_posture_run_test PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
+
+# nsq view and the replay log (the page itself: tests/viewer, label `viewer`).
+nsq_add_unit_test(app_view_test SOURCES view_test.cpp LIBS nsq::app nlohmann_json::nlohmann_json)
+add_dependencies(app_view_test nsq)
+nsq_add_unit_test(app_far_obstacles_test SOURCES far_obstacles_test.cpp LIBS nsq::app)

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/scenario.hpp"
+#include "app/files/scenario.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {
@@ -125,6 +125,76 @@ TEST(Scenario, SecondaryTaskDefaultsAreDocumentedOnes) {
   EXPECT_DOUBLE_EQ(t.start_time, 0.5);
   EXPECT_DOUBLE_EQ(t.kp, 100);
   EXPECT_DOUBLE_EQ(t.kv, 10);
+}
+
+// Writes `text` as a scenario in the temporary folder and loads it.
+Scenario load_text(const std::string& name, const std::string& text) {
+  const auto path =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(path) << text;
+  const Scenario s = load_scenario(path);
+  std::filesystem::remove(path);
+  return s;
+}
+
+TEST(Scenario, ReadsTheProjectorStiffnessAsDiagonalOrFullMatrix) {
+  const Scenario diagonal =
+      load_text("nsq_stiffness_diagonal",
+                "robot: {}\ncontroller:\n  projector: stiffness\n"
+                "  projector_stiffness: [600, 600, 600, 600, 250, 150, 50]\n");
+  EXPECT_EQ(diagonal.controller.projector, core::ProjectorKind::kStiffness);
+  const Eigen::VectorXd k = (Eigen::VectorXd(7) << 600, 600, 600, 600, 250, 150, 50).finished();
+  EXPECT_TRUE(CompareMatrices(diagonal.controller.projector_options.stiffness,
+                              Eigen::MatrixXd(k.asDiagonal()), 0));
+  std::string rows;
+  Eigen::MatrixXd full = Eigen::MatrixXd(k.asDiagonal());
+  full(0, 3) = full(3, 0) = -40.5;
+  for (int r = 0; r < 7; ++r) {
+    rows += "    - [";
+    for (int c = 0; c < 7; ++c)
+      rows += (c ? ", " : "") + std::to_string(full(r, c));
+    rows += "]\n";
+  }
+  const Scenario matrix =
+      load_text("nsq_stiffness_full",
+                "robot: {}\ncontroller:\n  projector: stiffness\n  projector_stiffness:\n" + rows);
+  EXPECT_TRUE(CompareMatrices(matrix.controller.projector_options.stiffness, full, 0));
+  // With another projector the key is read and checked, and kept for a sweep that switches to
+  // the stiffness kind; nothing requires it there.
+  const Scenario dynamic = load_text("nsq_stiffness_dynamic",
+                                     "robot: {}\ncontroller:\n  projector: dynamic\n"
+                                     "  projector_stiffness: [1, 1, 1, 1, 1, 1, 1]\n");
+  EXPECT_EQ(dynamic.controller.projector, core::ProjectorKind::kDynamic);
+  EXPECT_EQ(dynamic.controller.projector_options.stiffness.rows(), 7);
+  EXPECT_EQ(
+      load_text("nsq_stiffness_none", "robot: {}\n").controller.projector_options.stiffness.size(),
+      0);
+}
+
+TEST(Scenario, ReadsThePostureTaskOffByDefault) {
+  EXPECT_FALSE(load_text("nsq_posture_none", "robot: {}\n").controller.posture.enabled());
+  EXPECT_FALSE(load_text("nsq_posture_false", "robot: {}\ncontroller: {posture: false}\n")
+                   .controller.posture.enabled());
+  // Defaults: the target is q0, the form eq. 5's, the documented gains.
+  const Scenario defaults = load_text(
+      "nsq_posture_defaults",
+      "robot: {q0: [0.9, -0.785, 0, -2.356, 0, 1.571, 0.785]}\ncontroller: {posture: {}}\n");
+  const core::PostureTaskOptions& d = defaults.controller.posture;
+  ASSERT_TRUE(d.enabled());
+  EXPECT_TRUE(CompareMatrices(d.target, defaults.robot.q0, 0));
+  EXPECT_EQ(d.form, core::PostureForm::kPaper);
+  EXPECT_DOUBLE_EQ(d.kp, 20.0);
+  EXPECT_DOUBLE_EQ(d.kv, 6.0);
+  const Scenario given =
+      load_text("nsq_posture_given",
+                "robot: {}\ncontroller:\n  posture: {form: projected_pd, kp: 50, "
+                "kv: 3, target: [0.1, -0.5, 0, -2, 0, 1.5, 0.7]}\n");
+  const core::PostureTaskOptions& g = given.controller.posture;
+  EXPECT_EQ(g.form, core::PostureForm::kProjectedPd);
+  EXPECT_DOUBLE_EQ(g.kp, 50.0);
+  EXPECT_DOUBLE_EQ(g.kv, 3.0);
+  EXPECT_TRUE(CompareMatrices(g.target,
+                              (Eigen::VectorXd(7) << 0.1, -0.5, 0, -2, 0, 1.5, 0.7).finished(), 0));
 }
 
 // Each malformed file's first line reads `# expect: TEXT`; loading it must throw an error that

@@ -13,8 +13,8 @@
 #include <filesystem>
 
 #include "allocation_counter.hpp"
-#include "app/closed_loop.hpp"
-#include "app/run.hpp"
+#include "app/sim/closed_loop.hpp"
+#include "app/sim/run.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {
@@ -46,7 +46,7 @@ TEST_F(TickAllocation, TheCounterSeesMallocAndNew) {
 // pairs of the initial poses over the first two steps.
 constexpr long kWarmUpTicks = 2;
 
-// Runs `scenario` tick by tick (every tenth with the every-pair query of a logged sample) and
+// Runs `scenario` tick by tick (every tenth with the query of a logged sample) and
 // counts each tick's allocations after the warm-up. Returns the ticks that allocated although
 // Bullet created no broadphase pair in them; a new pair is the one event at which Bullet
 // allocates (the pair's collision algorithm, see World::pairs_created) and is reported in
@@ -90,6 +90,19 @@ TEST_F(TickAllocation, ThreeMovingObstaclesTicksAllocateNothing) {
     EXPECT_EQ(count.ticks_with_new_pairs, 0);
     EXPECT_EQ(count.active_ticks, count.ticks);
   }
+}
+
+TEST_F(TickAllocation, StiffnessProjectorTicksAllocateNothing) {
+  // The same setting under the stiffness-consistent projector with a full joint stiffness K_q.
+  Scenario scenario = load_scenario(test::source_path("tests/bench/three_obstacles.yaml"));
+  scenario.controller.projector = core::ProjectorKind::kStiffness;
+  core::JointMatrix& k = scenario.controller.projector_options.stiffness;
+  k = Eigen::VectorXd::LinSpaced(7, 600.0, 50.0).asDiagonal();
+  k(1, 2) = k(2, 1) = 40.0;
+  const TickCount count = count_tick_allocations(scenario, AvoidanceMode::kProjected);
+  EXPECT_EQ(count.allocating_ticks, 0)
+      << count.allocations << " allocations, the first in tick " << count.first_allocating_tick;
+  EXPECT_EQ(count.active_ticks, count.ticks);
 }
 
 TEST_F(TickAllocation, Fig5TicksAllocateOnlyWhenBulletMakesANewPair) {

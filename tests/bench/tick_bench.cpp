@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "app/closed_loop.hpp"
-#include "app/world.hpp"
+#include "app/sim/closed_loop.hpp"
+#include "app/sim/world.hpp"
 #include "bench_setting.hpp"
 #include "collision/convex_hull.hpp"
 #include "core/avoidance_controller.hpp"
@@ -46,7 +46,8 @@ void BM_BulletStep(benchmark::State& state) {
 BENCHMARK(BM_BulletStep);
 
 // Everything the controller does in a tick with the setting's link–obstacle pairs within ρ_0
-// (kinematics, dynamics, projector, NSQ per active pair, field, torques), at q0.
+// (kinematics, dynamics, J̇_P q̇, projector, NSQ per active pair, field, the joint-limit and
+// torque-rate scales, torques), at q0.
 void BM_ControllerTick(benchmark::State& state) {
   const app::Scenario scenario = bench::first_obstacles(static_cast<int>(state.range(0)));
   app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
@@ -60,7 +61,7 @@ void BM_ControllerTick(benchmark::State& state) {
   core::hold_current_pose(model, ee, data, scenario.robot.q0);
   for (auto _ : state) {
     core::compute_control(model, ee, options, data, scenario.robot.q0, scenario.robot.v0,
-                          proximities);
+                          proximities, scenario.simulation.dt);
     benchmark::DoNotOptimize(data.tau.data());
   }
   state.counters["active_pairs"] = static_cast<double>(data.active.size());
@@ -82,5 +83,21 @@ void BM_ClosedLoopTick(benchmark::State& state) {
   state.counters["active_pairs"] = static_cast<double>(active) / static_cast<double>(ticks);
 }
 BENCHMARK(BM_ClosedLoopTick)->Arg(3);
+
+// The same three obstacles near the arm and N static ones far from it (1.2–1.8 m from the
+// base, bench::with_far_obstacles), ticking as a run logging at 100 Hz does: every tenth tick
+// is a logged sample, whose query also finds every link's nearest obstacle (the time series'
+// clearance columns). A tick should cost what the near obstacles cost, whatever N.
+void BM_ClosedLoopTickFar(benchmark::State& state) {
+  const app::Scenario scenario = bench::with_far_obstacles(static_cast<int>(state.range(0)));
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  constexpr long kLogEvery = 10;  // log_rate 100 Hz at dt 1 ms
+  for (auto _ : state) {
+    if (loop.step() == kTicksPerRun) loop.restart();
+    loop.tick(loop.step() % kLogEvery == 0);
+  }
+  state.counters["obstacles"] = static_cast<double>(scenario.obstacles.size());
+}
+BENCHMARK(BM_ClosedLoopTickFar)->Name("BM_ClosedLoopTick/Far")->Arg(0)->Arg(8)->Arg(32)->Arg(64);
 
 }  // namespace

@@ -10,6 +10,8 @@ if(NOT NSQ_SANITIZE)
 endif()
 nsq_add_unit_test(collision_bullet_crosscheck_test SOURCES bullet_crosscheck_test.cpp
   LIBS nsq::collision nsq_bullet)
+nsq_add_unit_test(collision_scene_culling_test SOURCES scene_culling_test.cpp
+  LIBS nsq::collision nsq::core)
 nsq_add_unit_test(collision_preparation_test SOURCES preparation_test.cpp LIBS nsq::collision)
 
 # Large generated meshes, made at test time (not committed): the dented sphere with 2 000 and

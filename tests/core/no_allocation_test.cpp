@@ -10,12 +10,14 @@
 #include <random>
 
 #include "allocation_counter.hpp"
+#include "core/avoidance_controller.hpp"
 #include "core/bounded_matrix.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/null_axis.hpp"
 #include "core/null_space_quality.hpp"
 #include "core/nullspace_projector.hpp"
+#include "core/posture_task.hpp"
 #include "core/projected_force.hpp"
 #include "core/pseudo_inverse.hpp"
 #include "core/singularity.hpp"
@@ -61,11 +63,15 @@ TEST_F(NoAllocation, TheCounterSeesAnAllocation) {
 }
 
 TEST_F(NoAllocation, NullSpaceAlgorithmsDoNotAllocate) {
+  ProjectorOptions stiffness_options;  // a full joint stiffness K_q for the stiffness kind
+  stiffness_options.stiffness = JointMatrix::Identity(7, 7) * 600.0;
+  stiffness_options.stiffness(0, 1) = stiffness_options.stiffness(1, 0) = 50.0;
   double sink = 0.0;
   auto tick = [&] {
     const NullSpaceProjector kinematic = kinematic_projector(j_p);
     const NullSpaceProjector dynamic = dynamic_projector(j_p, data.mass_matrix);
-    for (const NullSpaceProjector* p : {&kinematic, &dynamic}) {
+    const NullSpaceProjector stiffness = stiffness_projector(j_p, stiffness_options);
+    for (const NullSpaceProjector* p : {&kinematic, &dynamic, &stiffness}) {
       const NullSpaceQuality quality = null_space_quality(*p, j_s);
       const SingularityReport report = classify_singularity(*p, quality, j_s);
       const ProjectedForce force = projected_force(quality, Eigen::Vector3d(0.3, -1.0, 0.2));
@@ -74,6 +80,8 @@ TEST_F(NoAllocation, NullSpaceAlgorithmsDoNotAllocate) {
     }
     const DynamicallyConsistentInverse j_bar =
         dynamically_consistent_inverse(j_p, data.mass_matrix);
+    const WeightedInverse j_k = weighted_inverse(j_p, stiffness_options.stiffness);
+    sink += j_k.matrix.sum();
     const PseudoInverse pinv = pseudo_inverse(j_p);
     const JointMatrix damped = damped_pseudo_inverse(j_p, 0.01);
     const NullAxis axis = null_axis(Eigen::Vector3d(0.1, 0.2, 0.9));
@@ -126,6 +134,40 @@ TEST_F(NoAllocation, WholeTickChainFromKinematicsDoesNotAllocate) {
   tick();
   EXPECT_EQ(allocations_during(tick), 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST_F(NoAllocation, ControllerTickWithThePostureTaskDoesNotAllocate) {
+  // compute_control with the posture task (both forms) added to the null-space torque, one
+  // obstacle pair within ρ_0, the joint limits and the torque rate on.
+  const int ee = model.link_index("panda_link8");
+  ControllerOptions options;
+  options.torque_limits = model.effort_limits();
+  options.limits.velocity = model.velocity_limits();
+  options.limits.lower = model.lower_limits();
+  options.limits.upper = model.upper_limits();
+  q = test::panda_ready();
+  ControllerData control(model);
+  hold_current_pose(model, ee, control, q);
+  reset_torque_history(model, options, control);
+  options.posture.target = q;
+  options.posture.target[0] += 0.2;
+  LinkProximity pair;
+  pair.link = model.link_index("panda_link4");
+  pair.obstacle = 0;
+  pair.distance = 0.08;
+  forward_kinematics(model, data, q);
+  pair.p_link = link_pose(model, data, pair.link).translation();
+  pair.p_obstacle = pair.p_link - Eigen::Vector3d(0, 0.08, 0);
+  pair.normal = Eigen::Vector3d::UnitY();
+  const std::vector<LinkProximity> proximities{pair};
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(7, 0.1);
+  for (const PostureForm form : {PostureForm::kPaper, PostureForm::kProjectedPd}) {
+    options.posture.form = form;
+    auto tick = [&] { compute_control(model, ee, options, control, q, v, proximities, 1e-3); };
+    tick();
+    EXPECT_EQ(allocations_during(tick), 0) << posture_form_name(form);
+    EXPECT_GT(control.tau_posture.norm(), 0.0);
+  }
 }
 
 }  // namespace

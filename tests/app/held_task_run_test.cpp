@@ -1,0 +1,176 @@
+// Each mechanism of the held task (issue 14), switched off in turn on a closed-loop run that
+// needs it: the run then breaks what the mechanism keeps (drift, a joint speed, the torque
+// rate, a position limit, a contact), and keeps it with the mechanism on.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "app/files/scenario.hpp"
+#include "app/sim/run.hpp"
+#include "core/dynamics.hpp"
+#include "core/kinematics.hpp"
+#include "core/model_perturbation.hpp"
+#include "core/nullspace_projector.hpp"
+#include "test_support.hpp"
+
+namespace nsq::app {
+namespace {
+
+Scenario held(const std::string& name) {
+  return load_scenario(test::source_path("tests/data/scenarios/held/" + name + ".yaml"));
+}
+
+RunSummary run(const Scenario& s, AvoidanceMode mode = AvoidanceMode::kProjected) {
+  return run_scenario(s, mode, {});
+}
+
+// One column of a time series (timeseries.csv), by name.
+std::vector<double> column(const std::string& csv, const std::string& name) {
+  std::ifstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream header(line);
+  int index = -1;
+  for (int i = 0; std::getline(header, cell, ','); ++i) {
+    if (cell == name) index = i;
+  }
+  std::vector<double> values;
+  while (index >= 0 && std::getline(in, line)) {
+    std::istringstream row(line);
+    for (int i = 0; std::getline(row, cell, ','); ++i) {
+      if (i == index) values.push_back(std::stod(cell));
+    }
+  }
+  return values;
+}
+
+// The run's (projected) time series in a fresh folder, named `tag`.
+std::string series(const Scenario& s, const std::string& tag) {
+  RunOptions options;
+  options.out_dir = ::testing::TempDir() + "held_" + tag;
+  run_scenario(s, AvoidanceMode::kProjected, options);
+  return options.out_dir.string() + "/timeseries.csv";
+}
+
+class FastElbow : public ::testing::Test {
+ protected:
+  Scenario scenario = held("fast_elbow");
+};
+
+// With every mechanism on, in both modes: no reflex, within every limit, the end effector held.
+TEST_F(FastElbow, EndEffectorHeldWithinTheLimits) {
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary s = run(scenario, mode);
+    EXPECT_EQ(s.contact_steps, 0) << core::mode_name(mode);
+    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
+    EXPECT_LE(*s.max_joint_speed_ratio, 1.0);
+    EXPECT_LE(*s.max_torque_rate_ratio, 1.0);
+    EXPECT_GT(*s.max_joint_speed_ratio, 0.5);  // the arm does move fast
+    EXPECT_LT(s.ee_pos_drift_max_m, 1e-3) << core::mode_name(mode);
+    EXPECT_EQ(s.limit_violation_steps, 0);
+  }
+}
+
+// Without J̇_P q̇ in the task the self-motion at speed moves the end effector by millimetres.
+TEST_F(FastElbow, WithoutTheBiasTermTheEndEffectorDrifts) {
+  scenario.controller.cancel_bias = false;
+  EXPECT_GT(run(scenario).ee_pos_drift_max_m, 2e-3);
+}
+
+// Without the velocity and acceleration bounds the field drives joints past their limits.
+TEST_F(FastElbow, WithoutTheJointBoundsTheVelocityLimitBreaks) {
+  scenario.controller.limits.velocity.resize(0);
+  scenario.controller.limits.acceleration.resize(0);
+  const RunSummary s = run(scenario);
+  EXPECT_GT(*s.max_joint_speed_ratio, 1.0);
+  ASSERT_TRUE(s.reflex.has_value());
+  EXPECT_EQ(s.reflex->limit, "velocity");
+}
+
+// Without the torque-rate mechanism the commanded torque jumps faster than the FCI allows.
+TEST_F(FastElbow, WithoutTheRateLimitTheTorqueRateBreaks) {
+  scenario.controller.limits.torque_rate = 0.0;
+  const RunSummary s = run(scenario);
+  EXPECT_GT(*s.max_torque_rate_ratio, 1.0);
+  EXPECT_GT(s.limit_violation_steps, 0);
+}
+
+// A self-motion at 80 % of the velocity limits, no damping: without the position bound the arm
+// coasts until a joint runs into its limit; with it the joints brake (in the null space) before
+// their margin.
+TEST(PositionLimit, TheJointBrakesBeforeItsLimit) {
+  Scenario scenario = held("fast_elbow");
+  scenario.obstacles.clear();
+  scenario.controller.null_inertia_damping = 0.0;
+  scenario.controller.null_damping = 0.0;
+  const core::Model& model = scenario.model;
+  core::Data d(model);
+  core::forward_kinematics(model, d, scenario.robot.q0);
+  Eigen::MatrixXd j(6, 7);
+  core::link_jacobian(model, d, model.link_index("panda_link8"), j);
+  Eigen::VectorXd z = core::kinematic_projector(j).joint_basis.col(0);
+  z *= 0.8 / (z.cwiseAbs().array() / model.velocity_limits().array()).maxCoeff();
+  scenario.robot.v0 = z;
+  scenario.simulation.duration = 4.0;  // coasting, some joint gets to a limit in this time
+  // The smallest distance of any joint to either of its limits over the run.
+  const auto closest = [&](bool bound) {
+    Scenario s = scenario;
+    if (!bound) {
+      s.controller.limits.lower.resize(0);
+      s.controller.limits.upper.resize(0);
+    }
+    const std::string csv = series(s, "position_" + std::to_string(bound));
+    double room = INFINITY;
+    for (int i = 0; i < model.nq(); ++i) {
+      for (double x : column(csv, "q" + std::to_string(i + 1)))
+        room = std::min({room, model.joints[i].upper - x, x - model.joints[i].lower});
+    }
+    return room;
+  };
+  EXPECT_GT(closest(true), 0.5 * scenario.controller.limits.position_margin);
+  EXPECT_LT(closest(false), 0.005);
+}
+
+// Where the null space cannot move the elbow aside, strict priority lets the sphere touch; safety
+// priority yields the task for a while, avoids the contact, and gives the task back.
+TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
+  Scenario scenario = held("behind_elbow");
+  const RunSummary strict = run(scenario);
+  EXPECT_GT(strict.contact_steps, 0);
+  EXPECT_EQ(strict.task_yield_time_s, 0.0);
+  scenario.controller.priority.priority = core::Priority::kSafety;
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary safety = run(scenario, mode);
+    EXPECT_EQ(safety.contact_steps, 0) << core::mode_name(mode);
+    EXPECT_GT(safety.task_yield_time_s, 0.0);
+    EXPECT_FALSE(safety.reflex.has_value());
+    EXPECT_LE(*safety.max_joint_speed_ratio, 1.0);
+  }
+}
+
+// A payload the controller does not know, and a controller whose masses are off: with the
+// null space damped the arm still holds within the limits; the unknown payload sags the end
+// effector (no integral action) by more than the exact model does.
+TEST(ModelError, UnknownPayloadAndMassErrorsStayWithinTheLimits) {
+  // The gravity the controller gets wrong drives a self-motion that no posture task holds: the
+  // inertia-shaped damping keeps it slow (without it joint 2 coasts into its limit).
+  Scenario exact = held("fast_elbow");
+  exact.controller.null_inertia_damping = 10.0;
+  const RunSummary base = run(exact);
+  Scenario loaded = held("fast_elbow");
+  loaded.controller.null_inertia_damping = 10.0;
+  core::Inertial payload;
+  payload.mass = 0.5;
+  payload.com = Eigen::Vector3d(0, 0, 0.05);
+  loaded.model = core::with_payload(loaded.model, loaded.model.link_index("panda_link8"), payload);
+  loaded.controller_model = core::with_mass_error(loaded.controller_model, 0.1, 3);
+  const RunSummary s = run(loaded);
+  EXPECT_GT(s.ee_pos_drift_max_m, base.ee_pos_drift_max_m);
+  EXPECT_FALSE(s.reflex.has_value());
+  EXPECT_LE(*s.max_joint_speed_ratio, 1.0);
+}
+
+}  // namespace
+}  // namespace nsq::app
