@@ -10,6 +10,8 @@
 #include <array>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <map>
 #include <mutex>
 
@@ -96,6 +98,19 @@ void drop_unused_vertices(TriangleMesh& mesh) {
   mesh.vertices.swap(kept);
 }
 
+// The triangle count a binary STL declares (bytes 80-83, little-endian) when the file's size is
+// exactly that of a binary STL with that many triangles (84 + 50 n bytes), else -1. It lets an
+// over-large file be refused before assimp reads it.
+long binary_stl_triangles(const fs::path& path, std::uintmax_t bytes) {
+  if (bytes < 84) return -1;
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[84];
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return -1;
+  const std::uint64_t count = std::uint64_t{header[80]} | std::uint64_t{header[81]} << 8 |
+                              std::uint64_t{header[82]} << 16 | std::uint64_t{header[83]} << 24;
+  return bytes == 84 + 50 * count ? static_cast<long>(count) : -1;
+}
+
 }  // namespace
 
 Eigen::Vector3d TriangleMesh::min_corner() const {
@@ -167,21 +182,39 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
   return convexity_defect(mesh) <= relative_tolerance * diagonal;
 }
 
+// What can be refused before assimp reads the file: missing, not regular, empty, too large, a
+// bad scale, a binary STL declaring too many triangles. MeshError says what, without the file.
+static std::string too_many_triangles(long triangles, const MeshLoadOptions& options) {
+  return "it has " + std::to_string(triangles) + " triangles, more than the limit of " +
+         std::to_string(options.max_triangles) +
+         " (nsq simplifies large meshes itself, but not beyond this)";
+}
+
+static void check_before_reading(const fs::path& path, const MeshLoadOptions& options) {
+  std::error_code error;
+  if (!fs::exists(path, error)) throw MeshError("no such mesh file");
+  if (!fs::is_regular_file(path, error)) throw MeshError("not a regular file");
+  const std::uintmax_t bytes = fs::file_size(path, error);
+  if (error) throw MeshError("cannot read the file size: " + error.message());
+  if (bytes == 0) throw MeshError("the file is empty");
+  if (bytes > options.max_file_bytes) {
+    throw MeshError("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
+                    std::to_string(options.max_file_bytes));
+  }
+  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
+    throw MeshError("the scale must be finite and > 0 on every axis");
+  }
+  if (const long declared = binary_stl_triangles(path, bytes); declared > options.max_triangles)
+    throw MeshError(too_many_triangles(declared, options));
+}
+
 static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
   const std::string source = path.string();
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
-  std::error_code error;
-  if (!fs::exists(path, error)) throw fail("no such mesh file");
-  if (!fs::is_regular_file(path, error)) throw fail("not a regular file");
-  const std::uintmax_t bytes = fs::file_size(path, error);
-  if (error) throw fail("cannot read the file size: " + error.message());
-  if (bytes == 0) throw fail("the file is empty");
-  if (bytes > options.max_file_bytes) {
-    throw fail("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
-               std::to_string(options.max_file_bytes));
-  }
-  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
-    throw fail("the scale must be finite and > 0 on every axis");
+  try {
+    check_before_reading(path, options);
+  } catch (const MeshError& e) {
+    throw fail(e.what());
   }
 
   Assimp::Importer importer;
@@ -218,11 +251,8 @@ static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadO
                    " point or line elements dropped; the " + std::to_string(mesh.triangles.size()) +
                    " triangles are used");
   }
-  if (static_cast<long>(mesh.triangles.size()) > options.max_triangles) {
-    throw fail("it has " + std::to_string(mesh.triangles.size()) +
-               " triangles, more than the limit of " + std::to_string(options.max_triangles) +
-               " (nsq simplifies large meshes itself, but not beyond this)");
-  }
+  if (static_cast<long>(mesh.triangles.size()) > options.max_triangles)
+    throw fail(too_many_triangles(static_cast<long>(mesh.triangles.size()), options));
   for (const Eigen::Vector3d& v : mesh.vertices) {
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }
