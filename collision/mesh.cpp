@@ -1,6 +1,7 @@
 #include "collision/mesh.hpp"
 
 #include "collision/convex_hull.hpp"
+#include "collision/mesh_file.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -9,13 +10,42 @@
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 #include "core/notes.hpp"
+
+namespace nsq::collision {
+namespace {
+
+// An internal check of assimp's that a file broke (ai_assert).
+class AssimpAssertion : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace
+}  // namespace nsq::collision
+
+// Debian's assimp 5.2 is built with its internal checks on (ASSIMP_BUILD_DEBUG), and the
+// library's handler for a failed one aborts the process: a malformed PLY face list trips one in
+// the triangulation step (found by tests/fuzz/fuzz_mesh: tests/data/mesh/bad/
+// ply_face_list_assert.ply). This definition takes the library's place (the program's own
+// symbol is the one the dynamic linker binds) and throws instead, so that load_mesh refuses
+// the file like any other it cannot read.
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  throw nsq::collision::AssimpAssertion(std::string("assimp's check '") + expression +
+                                        "' failed (" + file + ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
 
 namespace nsq::collision {
 namespace {
@@ -111,6 +141,44 @@ long binary_stl_triangles(const fs::path& path, std::uintmax_t bytes) {
   return bytes == 84 + 50 * count ? static_cast<long>(count) : -1;
 }
 
+// Files assimp 5.2 (Debian 12) does not survive, refused before it sees them; each was found by
+// tests/fuzz/fuzz_mesh and is frozen in tests/data/mesh/bad/. A format is known by the file's
+// extension or, as assimp itself does for an unknown extension, by its first bytes.
+// - COLLADA: a letter in a <p> index list makes the reader loop for ever (collada_p_letter.dae),
+//   and a polylist without its <vcount> crashes it (collada_polylist_no_vcount.dae, found by
+//   hand next to the first); no shipped mesh is COLLADA, so none is read.
+// - PLY: the reader never returns on a header with no line starting with the word end_header
+//   (ply_no_end_header.ply, ply_end_header_glued.ply).
+void refuse_formats_assimp_fails_on(const fs::path& path, const std::string& source) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::ifstream in(path, std::ios::binary);
+  std::string start(256, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<size_t>(in.gcount()));
+  std::string lower = start;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".dae" || extension == ".zae" || lower.find("<collada") != std::string::npos) {
+    throw MeshError(source +
+                    ": COLLADA files are not read (assimp 5.2's reader hangs or crashes on "
+                    "malformed ones): convert it to OBJ, STL or PLY");
+  }
+  const size_t first = lower.find_first_not_of(" \t\r\n");
+  const bool ply_magic = first != std::string::npos && lower.compare(first, 3, "ply") == 0;
+  if (extension != ".ply" && !ply_magic) return;
+  std::istringstream lines(
+      start + std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string word;
+    if (words >> word && word == "end_header") return;
+  }
+  throw MeshError(source + ": a PLY file whose header has no end_header line");
+}
+
 }  // namespace
 
 Eigen::Vector3d TriangleMesh::min_corner() const {
@@ -183,7 +251,7 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
 }
 
 // What can be refused before assimp reads the file: missing, not regular, empty, too large, a
-// bad scale, a binary STL declaring too many triangles. MeshError says what, without the file.
+// binary STL declaring too many triangles. MeshError says what, without the file.
 static std::string too_many_triangles(long triangles, const MeshLoadOptions& options) {
   return "it has " + std::to_string(triangles) + " triangles, more than the limit of " +
          std::to_string(options.max_triangles) +
@@ -201,14 +269,11 @@ static void check_before_reading(const fs::path& path, const MeshLoadOptions& op
     throw MeshError("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
                     std::to_string(options.max_file_bytes));
   }
-  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
-    throw MeshError("the scale must be finite and > 0 on every axis");
-  }
   if (const long declared = binary_stl_triangles(path, bytes); declared > options.max_triangles)
     throw MeshError(too_many_triangles(declared, options));
 }
 
-static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
   const std::string source = path.string();
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
   try {
@@ -216,12 +281,17 @@ static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadO
   } catch (const MeshError& e) {
     throw fail(e.what());
   }
+  refuse_formats_assimp_fails_on(path, source);
 
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.
-  const aiScene* scene =
-      importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                    aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                          aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  } catch (const AssimpAssertion& e) {
+    throw fail(std::string("cannot be read as a mesh: ") + e.what());
+  }
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw fail(std::string("cannot be read as a mesh: ") + importer.GetErrorString());
   }
@@ -230,7 +300,7 @@ static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadO
   mesh.source = source;
   int non_triangles = 0, bad_indices = 0;
   try {
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale, mesh, non_triangles,
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), Eigen::Vector3d::Ones(), mesh, non_triangles,
             bad_indices);
   } catch (const MeshError& e) {
     throw fail(e.what());
@@ -253,7 +323,16 @@ static TriangleMesh read_mesh(const std::filesystem::path& path, const MeshLoadO
   }
   if (static_cast<long>(mesh.triangles.size()) > options.max_triangles)
     throw fail(too_many_triangles(static_cast<long>(mesh.triangles.size()), options));
-  for (const Eigen::Vector3d& v : mesh.vertices) {
+  return mesh;
+}
+
+TriangleMesh scale_mesh(TriangleMesh mesh, const Eigen::Vector3d& scale) {
+  const auto fail = [&](const std::string& what) { return MeshError(mesh.source + ": " + what); };
+  if (!scale.allFinite() || !(scale.array() > 0).all()) {
+    throw fail("the scale must be finite and > 0 on every axis");
+  }
+  for (Eigen::Vector3d& v : mesh.vertices) {
+    v = scale.cwiseProduct(v);
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }
 
@@ -284,10 +363,13 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
   // The same file with the same options is read once per process (a run reads each link mesh
   // for the checks, the physics and the distances; assimp clears a 16 MB buffer per OBJ file).
   // The key holds the file's size and modification time, so an edited file is read again.
+  if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
+    throw MeshError(path.string() + ": the scale must be finite and > 0 on every axis");
+  }
   std::error_code error;
   const auto bytes = fs::file_size(path, error);
   const auto modified = fs::last_write_time(path, error);
-  if (error) return read_mesh(path, options);
+  if (error) return scale_mesh(read_unscaled_mesh(path, options), options.scale);
   std::string key = fs::absolute(path).lexically_normal().string();
   const auto add = [&key](const void* data, size_t size) {
     key.append(static_cast<const char*>(data), size);
@@ -309,7 +391,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions&
       return copy;
     }
   }
-  TriangleMesh mesh = read_mesh(path, options);
+  TriangleMesh mesh = scale_mesh(read_unscaled_mesh(path, options), options.scale);
   const std::lock_guard<std::mutex> lock(mutex);
   loaded.emplace(key, mesh);
   return mesh;

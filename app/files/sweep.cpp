@@ -4,13 +4,20 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
+#include "app/files/file_loaders.hpp"
 #include "app/files/yaml_reader.hpp"
 #include "app/report/json_util.hpp"
+#include "collision/convex_hull.hpp"
 #include "collision/mesh.hpp"
+#include "collision/scene.hpp"
 #include "core/kinematics.hpp"
 
 namespace nsq::app {
@@ -149,7 +156,7 @@ SweepValue vector_value(const MapReader& r, const YAML::Node& item, const std::s
 
 // A mesh parameter: one mesh file or a list of them, each loaded at the obstacle's scale.
 void read_mesh_range(MapReader& r, const YAML::Node& node, const Sweep& sweep,
-                     const fs::path& base_dir, SweepRange& range) {
+                     const fs::path& base_dir, const FileLoaders& files, SweepRange& range) {
   const std::string key = parameter_key(range.parameter);
   const auto one = [&](const YAML::Node& item) {
     if (!item.IsScalar()) r.fail(item, key, "expected a mesh file, got " + describe(item));
@@ -159,7 +166,7 @@ void read_mesh_range(MapReader& r, const YAML::Node& node, const Sweep& sweep,
     collision::MeshLoadOptions options;
     options.scale = sweep.base.obstacles[sweep.obstacle].scale;
     try {
-      collision::load_mesh(v.path, options);
+      files.mesh(v.path, options);
     } catch (const collision::MeshError& e) {
       r.fail(item, key, e.what());
     }
@@ -248,12 +255,12 @@ void read_number_range(MapReader& r, const YAML::Node& node, const Sweep& sweep,
 }
 
 SweepRange read_range(MapReader& r, const YAML::Node& node, SweepParameter p, const Sweep& sweep,
-                      const fs::path& base_dir) {
+                      const fs::path& base_dir, const FileLoaders& files) {
   SweepRange range;
   range.parameter = p;
   range.line = node.Mark().line + 1;
   if (p == SweepParameter::kMesh) {
-    read_mesh_range(r, node, sweep, base_dir, range);
+    read_mesh_range(r, node, sweep, base_dir, files, range);
   } else if (p == SweepParameter::kLink) {
     read_link_range(r, node, sweep, range);
   } else if (!is_number_parameter(p)) {
@@ -264,7 +271,8 @@ SweepRange read_range(MapReader& r, const YAML::Node& node, SweepParameter p, co
   return range;
 }
 
-// approach (optional): target, distance, travel, start, azimuth_deg, elevation_deg, speed.
+// approach (optional): target, distance, travel, start, azimuth_deg, elevation_deg, speed,
+// clearance.
 std::optional<SweepApproach> read_approach(MapReader& top, const Scenario& base,
                                            const std::string& base_file) {
   const YAML::Node approach = top.take("approach");
@@ -295,6 +303,8 @@ std::optional<SweepApproach> read_approach(MapReader& top, const Scenario& base,
       "elevation_deg", ap.elevation_deg, [](double x) { return x >= -90 && x <= 90; },
       "an elevation in [-90, 90] (deg)");
   ap.speed = a.number("speed", ap.speed, positive, "a speed > 0 (m/s)");
+  ap.clearance = a.number(
+      "clearance", 0.0, [](double x) { return x >= 0 && x <= 1; }, "a distance in [0, 1] (m)");
   a.finish();
   return ap;
 }
@@ -343,7 +353,7 @@ void check_parameter(const MapReader& p, const YAML::Node& node, SweepParameter 
 
 // parameters (required): at least one, a grid of at most kMaxVariants variants.
 void read_parameters(MapReader& top, Sweep& sweep, const std::string& base_file,
-                     const fs::path& base_dir) {
+                     const fs::path& base_dir, const FileLoaders& files) {
   const YAML::Node parameters = top.take("parameters");
   if (!parameters.IsDefined()) top.fail_at_key("parameters", "required: what the sweep varies");
   MapReader p(top.file(), parameters, "parameters");
@@ -351,7 +361,7 @@ void read_parameters(MapReader& top, Sweep& sweep, const std::string& base_file,
     const YAML::Node node = p.take(parameter_key(parameter));
     if (!node.IsDefined()) continue;
     check_parameter(p, node, parameter, sweep, base_file);
-    sweep.ranges.push_back(read_range(p, node, parameter, sweep, base_dir));
+    sweep.ranges.push_back(read_range(p, node, parameter, sweep, base_dir, files));
   }
   p.finish();
   if (sweep.ranges.empty()) {
@@ -374,6 +384,7 @@ void read_parameters(MapReader& top, Sweep& sweep, const std::string& base_file,
 // What a sweep point changes of the obstacle.
 struct ObstacleChange {
   std::optional<SweepApproach> approach;
+  StartClearanceScenes* clearance_scenes = nullptr;
   std::optional<double> speed, size;
   std::optional<Eigen::Vector3d> offset;
   std::optional<std::string> mesh;
@@ -384,6 +395,7 @@ struct ObstacleChange {
 ObstacleChange apply_point(const Sweep& sweep, const std::vector<SweepValue>& point, Scenario& s) {
   ObstacleChange change;
   change.approach = sweep.approach;
+  change.clearance_scenes = sweep.clearance_scenes.get();
   for (size_t k = 0; k < sweep.ranges.size(); ++k) {
     const SweepValue& v = point[k];
     switch (sweep.ranges[k].parameter) {
@@ -423,15 +435,88 @@ ObstacleChange apply_point(const Sweep& sweep, const std::vector<SweepValue>& po
   return change;
 }
 
+}  // namespace
+
+class StartClearanceScenes {
+ public:
+  /// The scene of the arm and obstacle `o`'s convex hull (never farther than the mesh).
+  std::shared_ptr<const collision::Scene> scene(const core::Model& model, const ObstacleSpec& o) {
+    std::ostringstream key;
+    key << o.mesh_path << ' ' << o.scale.transpose();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::shared_ptr<const collision::Scene>& scene = scenes_[key.str()];
+    if (!scene) {
+      scene = std::make_shared<const collision::Scene>(
+          model, std::vector{collision::Shape::from_mesh(collision::convex_hull_mesh(o.mesh))});
+    }
+    return scene;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const collision::Scene>> scenes_;
+};
+
+namespace {
+
+// m: the smallest distance from obstacle `o` (its hull) at `position` to any link of the arm at
+// the variant's q0.
+class StartClearance {
+ public:
+  StartClearance(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o)
+      : scene_(scenes.scene(s.model, o)), data_(*scene_), pose_(o.pose) {
+    core::Data kinematics(s.model);
+    core::forward_kinematics(s.model, kinematics, s.robot.q0);
+    for (int l = 0; l < static_cast<int>(s.model.links.size()); ++l)
+      links_.push_back(core::link_pose(s.model, kinematics, l));
+  }
+  double at(const Eigen::Vector3d& position) {
+    pose_.translation() = position;
+    collision::QueryOptions options;
+    options.cutoff = std::numeric_limits<double>::infinity();
+    collision::compute_distances(*scene_, data_, links_, {pose_}, options);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const collision::LinkObstacleDistance& pair : data_.nearest)
+      nearest = std::min(nearest, pair.distance);
+    return nearest;
+  }
+
+ private:
+  std::shared_ptr<const collision::Scene> scene_;
+  collision::SceneData data_;
+  Eigen::Isometry3d pose_;
+  std::vector<Eigen::Isometry3d> links_;
+};
+
+// m: how much farther out along `direction` than `start` the obstacle must start to be at least
+// `clearance` from every link at q0 (0 when it already is), in steps of 5 mm.
+double start_offset(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o,
+                    const Eigen::Vector3d& start, const Eigen::Vector3d& direction,
+                    double clearance) {
+  StartClearance distance(s, scenes, o);
+  constexpr double kStep = 0.005, kMaxOffset = 2.0;
+  double offset = 0.0;
+  while (distance.at(start + offset * direction) < clearance) {
+    offset += kStep;
+    if (offset > kMaxOffset) {
+      throw std::runtime_error(
+          s.name + ": obstacle '" + o.name + "' comes within " + std::to_string(clearance) +
+          " m of the arm along the whole approach line (2 m beyond its start)");
+    }
+  }
+  return offset;
+}
+
 // The obstacle's mesh and motion after `change`: an approach replaces the motion by a straight
 // line towards its target; otherwise an offset shifts the path and a speed rescales it.
-void change_obstacle(const ObstacleChange& change, const Scenario& s, ObstacleSpec& o) {
+void change_obstacle(const ObstacleChange& change, const Scenario& s, const FileLoaders& files,
+                     ObstacleSpec& o) {
   if (change.mesh || change.size) {
     if (change.mesh) o.mesh_path = *change.mesh;
     if (change.size) o.scale *= *change.size;
     collision::MeshLoadOptions options;
     options.scale = o.scale;
-    o.mesh = collision::load_mesh(o.mesh_path, options);
+    o.mesh = files.mesh(o.mesh_path, options);
   }
   if (const std::optional<SweepApproach>& approach = change.approach) {
     const Eigen::Vector3d d = direction_from(approach->azimuth_deg, approach->elevation_deg);
@@ -445,11 +530,16 @@ void change_obstacle(const ObstacleChange& change, const Scenario& s, ObstacleSp
     }
     o.pose.translation() =
         target + change.offset.value_or(Eigen::Vector3d::Zero()) + approach->distance * d;
+    const double extra = approach->clearance > 0
+                             ? start_offset(s, *change.clearance_scenes, o, o.pose.translation(), d,
+                                            approach->clearance)
+                             : 0.0;
+    o.pose.translation() += extra * d;
     o.motion = ObstacleMotion{};
     o.motion.kind = MotionKind::kLinear;
     o.motion.velocity = -v * d;
     o.motion.start_time = approach->start;
-    o.motion.stop_time = approach->start + approach->travel / v;
+    o.motion.stop_time = approach->start + (approach->travel + extra) / v;
     return;
   }
   if (change.offset) {
@@ -496,8 +586,11 @@ const char* parameter_key(SweepParameter parameter) {
 }
 
 Sweep load_sweep(const fs::path& path) {
+  return parse_sweep(yaml::read_small_file(path, "sweep", kMaxSweepBytes), path, FileLoaders{});
+}
+
+Sweep parse_sweep(const std::string& content, const fs::path& path, const FileLoaders& files) {
   const std::string file = path.string();
-  const std::string content = yaml::read_small_file(path, "sweep", kMaxSweepBytes);
   const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
   const fs::path base_dir = fs::absolute(path).parent_path();
 
@@ -510,9 +603,11 @@ Sweep load_sweep(const fs::path& path) {
   sweep.description = top.text("description", "");
 
   if (!top.has("scenario")) top.fail_at_key("scenario", "required: the base scenario file");
-  const std::string base_file = resolve(base_dir, top.text("scenario", "")).string();
+  // As given, relative to the sweep file's folder as given (not made absolute): summary.csv
+  // holds it, and the same sweep run from clones at different paths gives the same bytes.
+  const std::string base_file = resolve(path.parent_path(), top.text("scenario", "")).string();
   try {
-    sweep.base = load_scenario(base_file);
+    sweep.base = load_scenario(base_file, files);
   } catch (const ScenarioError& e) {
     top.fail_at_key("scenario", e.what());
   }
@@ -536,8 +631,9 @@ Sweep load_sweep(const fs::path& path) {
     sweep.priority = core::parse_priority(top.choice("priority", "strict", {"strict", "safety"}));
   }
   sweep.approach = read_approach(top, base, base_file);
+  sweep.clearance_scenes = std::make_shared<StartClearanceScenes>();
   read_sample(top, sweep);
-  read_parameters(top, sweep, base_file, base_dir);
+  read_parameters(top, sweep, base_file, base_dir, files);
   top.finish();
   return sweep;
 }
@@ -587,6 +683,11 @@ std::vector<std::vector<SweepValue>> sweep_points(const Sweep& sweep) {
 }
 
 Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index) {
+  return sweep_variant(sweep, point, index, FileLoaders{});
+}
+
+Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index,
+                       const FileLoaders& files) {
   Scenario s = sweep.base;
   const size_t total = sweep_size(sweep);
   const int width = std::max<int>(4, static_cast<int>(std::to_string(total - 1).size()));
@@ -598,7 +699,7 @@ Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point,
   if (sweep.priority) s.controller.priority.priority = *sweep.priority;
   const ObstacleChange change = apply_point(sweep, point, s);
   if (!s.obstacles.empty())
-    change_obstacle(change, s, s.obstacles[static_cast<size_t>(sweep.obstacle)]);
+    change_obstacle(change, s, files, s.obstacles[static_cast<size_t>(sweep.obstacle)]);
   return s;
 }
 
