@@ -131,10 +131,8 @@ struct ConvexSupport {
   Eigen::Vector3d t;
 };
 
-void support_convex(const void* object, const ccd_vec3_t* direction, ccd_vec3_t* out) {
-  const ConvexSupport& s = *static_cast<const ConvexSupport*>(object);
-  const Part& part = *s.part;
-  const Eigen::Vector3d d = s.R.transpose() * to_eigen(*direction);
+// The vertex of a convex part extreme along d (part frame).
+int extreme_vertex(const Part& part, const Eigen::Vector3d& d) {
   const int cell = part.seed_map.empty() ? -1 : seed_cell(d);
   int best = cell >= 0 ? part.seed_map[cell] : part.seeds[0];
   double best_value = d.dot(part.vertices[best]);
@@ -151,7 +149,14 @@ void support_convex(const void* object, const ccd_vec3_t* direction, ccd_vec3_t*
       if (value > best_value) best_value = value, best = next;
     }
   }
-  const Eigen::Vector3d p = s.R * part.vertices[best] + s.t;
+  return best;
+}
+
+void support_convex(const void* object, const ccd_vec3_t* direction, ccd_vec3_t* out) {
+  const ConvexSupport& s = *static_cast<const ConvexSupport*>(object);
+  const Part& part = *s.part;
+  const Eigen::Vector3d d = s.R.transpose() * to_eigen(*direction);
+  const Eigen::Vector3d p = s.R * part.vertices[extreme_vertex(part, d)] + s.t;
   out->v[0] = p.x();
   out->v[1] = p.y();
   out->v[2] = p.z();
@@ -201,6 +206,58 @@ struct CoreObject {
         throw std::logic_error("a BVH part has no GJK support function");
     }
   }
+};
+
+// The largest n·x over a part at pose X_WP (margin included), n a unit world direction; +∞
+// for a BVH part, which has no support function.
+double support_value(const Part& part, const Eigen::Isometry3d& X_WP, const Eigen::Vector3d& n) {
+  if (part.core == Part::Core::kBvh) return std::numeric_limits<double>::infinity();
+  if (part.core == Part::Core::kConvex) {
+    const Eigen::Vector3d& v = part.vertices[extreme_vertex(part, X_WP.linear().transpose() * n)];
+    return n.dot(X_WP * v) + part.margin;
+  }
+  CoreObject object(part, X_WP);
+  ccd_vec3_t direction{{n.x(), n.y(), n.z()}}, point;
+  object.support(object.object, &direction, &point);
+  return n.dot(to_eigen(point)) + part.margin;
+}
+
+// A second lower bound for the part pairs left once a pair has been evaluated: the gap
+// between the parts' projections on a unit direction n (from B to A), the least n·a over part
+// A minus the largest n·b over part B. The projections of two sets on any direction are at
+// most their distance apart (and overlap when the sets do). Along the best pair's normal, or
+// the direction along which GJK proved a pair beyond the cutoff, the parts of B beside or
+// behind that pair's are proven farther with one support point each, where GJK takes two per
+// iteration and a simplex.
+class ProjectionBound {
+ public:
+  ProjectionBound(const std::vector<Part>& a, const Eigen::Isometry3d& X_WA,
+                  const std::vector<Part>& b, const Eigen::Isometry3d& X_WB)
+      : a_(a), b_(b), X_WA_(X_WA), X_WB_(X_WB) {}
+
+  // True when the projection gap of pair (i, j) along n (unit) exceeds `threshold`; false
+  // when n is not a direction. B's projection is first bounded by its bounding sphere's, which
+  // costs no support point.
+  bool exceeds(int i, int j, const Eigen::Vector3d& n, double threshold) {
+    if (!(std::abs(n.squaredNorm() - 1.0) < 1e-6)) return false;
+    if (n != n_ || i != i_) {
+      n_ = n;
+      i_ = i;
+      lowest_a_ = -support_value(a_[i], X_WA_, -n);
+    }
+    const Part& b = b_[j];
+    if (lowest_a_ - (n.dot(X_WB_ * b.sphere_center) + b.sphere_radius) > threshold) return true;
+    return lowest_a_ - support_value(b, X_WB_, n) > threshold;
+  }
+
+ private:
+  const std::vector<Part>& a_;
+  const std::vector<Part>& b_;
+  const Eigen::Isometry3d& X_WA_;
+  const Eigen::Isometry3d& X_WB_;
+  Eigen::Vector3d n_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  int i_ = -1;
+  double lowest_a_ = 0.0;
 };
 
 // Bounding-sphere and bounding-box gap between two parts at world poses (a lower bound).
@@ -382,7 +439,7 @@ class Simplex {
 // point is as far from the origin as the current closest point, which happens at symmetric
 // configurations and then returns a vertex distance (FCL issue #508: two unit boxes 3 m apart
 // reported 3.162 m). Gives up (kBeyond) as soon as the support plane proves the distance
-// larger than `give_up_above`.
+// larger than `give_up_above`, with `pa` the plane's unit normal (from B to A).
 enum class Gjk { kSeparated, kIntersecting, kBeyond };
 
 Gjk gjk_distance(const CoreObject& A, const CoreObject& B, const Eigen::Vector3d& guess,
@@ -400,7 +457,10 @@ Gjk gjk_distance(const CoreObject& A, const CoreObject& B, const Eigen::Vector3d
     const SimplexVertex w = minkowski_support(A, B, -direction);
     // Duality gap: the support plane along −v bounds the distance from below by v̂·w.
     const double lower = direction.dot(w.w);
-    if (lower > give_up_above) return Gjk::kBeyond;
+    if (lower > give_up_above) {
+      pa = direction;  // A − B lies beyond the plane direction·x = lower
+      return Gjk::kBeyond;
+    }
     const bool converged = length - lower <= options.tolerance;
     bool repeated = false;
     for (int i = 0; i < simplex.size(); ++i)
@@ -427,7 +487,10 @@ SignedDistance core_distance(const Part& a, const Eigen::Isometry3d& X_WA, const
   Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
   const Eigen::Vector3d guess = X_WA * a.sphere_center - X_WB * b.sphere_center;
   const Gjk outcome = gjk_distance(oa, ob, guess, options, limit + a.margin + b.margin, d, pa, pb);
-  if (outcome == Gjk::kBeyond) return result;  // kBeyondCutoff
+  if (outcome == Gjk::kBeyond) {
+    result.nhat_BA_W = pa;  // kBeyondCutoff, with the direction that proved it
+    return result;
+  }
   result.status = SignedDistance::Status::kComputed;
   if (outcome == Gjk::kIntersecting) {
     // Intersecting cores: FCL's signed distance runs its GJK again and EPA for the depth.
@@ -764,29 +827,94 @@ double distance_lower_bound(const Geometry& a, const Eigen::Isometry3d& X_WA, co
   return bound;
 }
 
-SignedDistance signed_distance(const Geometry& a, const Eigen::Isometry3d& X_WA, const Geometry& b,
-                               const Eigen::Isometry3d& X_WB, const DistanceOptions& options) {
-  const std::vector<Part>& parts_a = a.impl_->parts;
-  const std::vector<Part>& parts_b = b.impl_->parts;
-  // `limit`: only a distance below it matters (the cutoff, then the best so far).
-  const auto evaluate = [&](const Part& pa, const Part& pb, double limit) {
-    if (options.use_fcl_distance || pa.core == Part::Core::kBvh || pb.core == Part::Core::kBvh)
-      return fcl_distance(pa, X_WA, pb, X_WB, options);
-    return core_distance(pa, X_WA, pb, X_WB, options, limit);
-  };
-  SignedDistance best;
-  const int na = static_cast<int>(parts_a.size()), nb = static_cast<int>(parts_b.size());
-  const auto consider = [&](int i, int j) {
-    const double limit = std::min(options.cutoff, std::max(best.distance, 0.0));
-    const SignedDistance candidate = evaluate(parts_a[i], parts_b[j], limit);
+namespace {
+
+// A part's bounds in another body's frame: its box as an axis-aligned box there (grown by the
+// rotation) and its bounding sphere.
+struct BoundsInFrame {
+  Eigen::Vector3d box_center, box_half, sphere_center;
+  double sphere_radius = 0.0;
+};
+
+BoundsInFrame bounds_in_frame(const Part& a, const Eigen::Isometry3d& X_BA) {
+  return {X_BA * a.box_center, X_BA.linear().cwiseAbs() * a.box_half, X_BA * a.sphere_center,
+          a.sphere_radius};
+}
+
+// A lower bound of the distance between part a (bounds in B's frame) and part b of B: the
+// larger of the gaps between the boxes (b's own box, exact in its frame, so tighter than
+// part_lower_bound's world boxes) and between the spheres, less a slack over their rounding.
+inline double lower_bound_in_frame(const BoundsInFrame& a, const Part& b) {
+  constexpr double kSlack = 1e-12;  // m
+  const double box_gap =
+      ((a.box_center - b.box_center).cwiseAbs() - a.box_half - b.box_half).cwiseMax(0.0).norm();
+  const double sphere_gap =
+      (a.sphere_center - b.sphere_center).norm() - a.sphere_radius - b.sphere_radius;
+  return std::max(box_gap, sphere_gap) - kSlack;
+}
+
+// The minimum over the part pairs of two bodies: branch and bound, nearest bound first.
+class PartPairSearch {
+ public:
+  PartPairSearch(const std::vector<Part>& a, const Eigen::Isometry3d& X_WA,
+                 const std::vector<Part>& b, const Eigen::Isometry3d& X_WB,
+                 const DistanceOptions& options)
+      : a_(a),
+        b_(b),
+        X_WA_(X_WA),
+        X_WB_(X_WB),
+        X_BA_(X_WB.inverse() * X_WA),
+        options_(options),
+        projection_(a, X_WA, b, X_WB) {}
+
+  SignedDistance run() {
+    const int na = static_cast<int>(a_.size()), nb = static_cast<int>(b_.size());
+    if (options_.every_part_pair) {
+      for (int i = 0; i < na; ++i)
+        for (int j = 0; j < nb; ++j)
+          consider(i, j);
+    } else if (na * nb <= kSorted) {
+      sorted(na, nb);
+    } else {
+      unsorted(na, nb);
+    }
+    return best_;
+  }
+
+ private:
+  static constexpr int kSorted = 512;  // pairs ordered on the stack; more are taken as they come
+
+  // Evaluates pair (i, j), only a distance below `limit` mattering (the cutoff, then the best
+  // so far), and keeps it if it is nearer (or, penetrating, deeper) than the best so far.
+  void consider(int i, int j) {
+    const Part& pa = a_[i];
+    const Part& pb = b_[j];
+    const double limit = std::min(options_.cutoff, std::max(best_.distance, 0.0));
+    const SignedDistance candidate =
+        options_.use_fcl_distance || pa.core == Part::Core::kBvh || pb.core == Part::Core::kBvh
+            ? fcl_distance(pa, X_WA_, pb, X_WB_, options_)
+            : core_distance(pa, X_WA_, pb, X_WB_, options_, limit);
     if (candidate.status != SignedDistance::Status::kBeyondCutoff &&
-        candidate.distance < best.distance)
-      best = candidate;
-  };
-  // Branch and bound over part pairs, nearest bound first: a pair can only be nearer (or,
-  // penetrating, deeper) than the best so far if its bound allows it.
-  constexpr int kSorted = 512;  // part pairs ordered on the stack; more are taken as they come
-  if (na * nb <= kSorted) {
+        candidate.distance < best_.distance) {
+      best_ = candidate;
+      direction_ = best_.nhat_BA_W;
+    } else if (best_.status == SignedDistance::Status::kBeyondCutoff &&
+               candidate.status == SignedDistance::Status::kBeyondCutoff) {
+      direction_ = candidate.nhat_BA_W;  // GJK's proof (fcl_distance's never comes here)
+    }
+  }
+
+  // A pair is evaluated only if its projection gap along direction_ allows it to beat the best
+  // so far (or, with none yet, to be within the cutoff). GJK's distance is never below the true
+  // one, which is never below the gap, so a pair left out could not have changed the result;
+  // the slack covers the rounding of the gap and GJK's tolerance at the cutoff.
+  void consider_if_bounds_allow(int i, int j) {
+    const double threshold = std::min(options_.cutoff, std::max(best_.distance, 0.0));
+    const double slack = options_.tolerance + 1e-12;
+    if (!projection_.exceeds(i, j, direction_, threshold + slack)) consider(i, j);
+  }
+
+  void sorted(int na, int nb) {
     struct Candidate {
       double bound;
       int index;  // i * nb + j
@@ -794,38 +922,60 @@ SignedDistance signed_distance(const Geometry& a, const Eigen::Isometry3d& X_WA,
     Candidate order[kSorted];  // left uninitialised: only the first `count` are written
     int count = 0;
     for (int i = 0; i < na; ++i) {
+      const BoundsInFrame bounds = bounds_in_frame(a_[i], X_BA_);
       for (int j = 0; j < nb; ++j) {
-        const double bound = part_lower_bound(parts_a[i], X_WA, parts_b[j], X_WB);
-        if (bound <= options.cutoff) order[count++] = {bound, i * nb + j};
+        const double bound = lower_bound_in_frame(bounds, b_[j]);
+        if (bound <= options_.cutoff) order[count++] = {bound, i * nb + j};
       }
     }
     std::sort(order, order + count, [](const Candidate& x, const Candidate& y) {
       return x.bound < y.bound || (x.bound == y.bound && x.index < y.index);
     });
     for (int k = 0; k < count; ++k) {
-      if (order[k].bound > std::max(best.distance, 0.0)) break;
-      consider(order[k].index / nb, order[k].index % nb);
-    }
-    return best;
-  }
-  int first_a = -1, first_b = -1;
-  double first_bound = options.cutoff;
-  for (int i = 0; i < na; ++i) {
-    for (int j = 0; j < nb; ++j) {
-      const double bound = part_lower_bound(parts_a[i], X_WA, parts_b[j], X_WB);
-      if (bound <= first_bound) first_bound = bound, first_a = i, first_b = j;
+      if (order[k].bound > std::max(best_.distance, 0.0)) break;
+      consider_if_bounds_allow(order[k].index / nb, order[k].index % nb);
     }
   }
-  if (first_a < 0) return best;  // kBeyondCutoff
-  consider(first_a, first_b);
-  for (int i = 0; i < na; ++i) {
-    for (int j = 0; j < nb; ++j) {
-      if (i == first_a && j == first_b) continue;
-      const double bound = part_lower_bound(parts_a[i], X_WA, parts_b[j], X_WB);
-      if (bound <= std::max(best.distance, 0.0) && bound <= options.cutoff) consider(i, j);
+
+  void unsorted(int na, int nb) {
+    int first_a = -1, first_b = -1;
+    double first_bound = options_.cutoff;
+    for (int i = 0; i < na; ++i) {
+      const BoundsInFrame bounds = bounds_in_frame(a_[i], X_BA_);
+      for (int j = 0; j < nb; ++j) {
+        const double bound = lower_bound_in_frame(bounds, b_[j]);
+        if (bound <= first_bound) first_bound = bound, first_a = i, first_b = j;
+      }
+    }
+    if (first_a < 0) return;  // kBeyondCutoff
+    consider(first_a, first_b);
+    for (int i = 0; i < na; ++i) {
+      const BoundsInFrame bounds = bounds_in_frame(a_[i], X_BA_);
+      for (int j = 0; j < nb; ++j) {
+        if (i == first_a && j == first_b) continue;
+        const double bound = lower_bound_in_frame(bounds, b_[j]);
+        if (bound <= std::max(best_.distance, 0.0) && bound <= options_.cutoff)
+          consider_if_bounds_allow(i, j);
+      }
     }
   }
-  return best;
+
+  const std::vector<Part>& a_;
+  const std::vector<Part>& b_;
+  const Eigen::Isometry3d& X_WA_;
+  const Eigen::Isometry3d& X_WB_;
+  const Eigen::Isometry3d X_BA_;  // A's frame in B's, for the bounds
+  const DistanceOptions& options_;
+  ProjectionBound projection_;
+  SignedDistance best_;
+  Eigen::Vector3d direction_ = Eigen::Vector3d::Zero();  // for projection_; zero: none yet
+};
+
+}  // namespace
+
+SignedDistance signed_distance(const Geometry& a, const Eigen::Isometry3d& X_WA, const Geometry& b,
+                               const Eigen::Isometry3d& X_WB, const DistanceOptions& options) {
+  return PartPairSearch(a.impl_->parts, X_WA, b.impl_->parts, X_WB, options).run();
 }
 
 }  // namespace nsq::collision

@@ -121,6 +121,9 @@ struct DistanceOptions {
   /// and nearest points (GST_LIBCCD). The reference path: allocates, and its support function
   /// for fcl::Convex allocates on every call. BVH geometry always takes this path.
   bool use_fcl_distance = false;
+  /// Evaluate every part pair, with none skipped by a bound: the reference the pruned search
+  /// (the default) is tested against; the distance is the same.
+  bool every_part_pair = false;
 };
 
 /// Signed distance between A at pose X_WA and B at pose X_WB (body frames in the world), with

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "dented_sphere.hpp"
 #include "test_support.hpp"
 
 namespace nsq::collision {
@@ -294,6 +295,55 @@ TEST(SignedDistance, AgreesWithTheFclDistanceReferencePath) {
     EXPECT_NEAR(fast.distance, fcl.distance, 1e-9);
     EXPECT_TRUE(CompareMatrices(fast.nhat_BA_W, fcl.nhat_BA_W, 1e-5));
   }
+}
+
+// The pruned search over part pairs (bounds in B's frame, then projections on the best
+// normal or on GJK's proof of a pair beyond the cutoff) gives the distance that evaluating
+// every part pair gives, bit for bit: pairs are left out only when proven unable to beat the
+// best. Decomposed obstacles of 2 to 40 parts, a decomposed body as A (the torus against the
+// dented sphere: more part pairs than the sorted path takes), penetration, with and without a
+// cutoff.
+TEST(SignedDistance, PrunedPartSearchEqualsEveryPartPair) {
+  TriangleMesh dented = test::dented_sphere(50, 21);  // 2 000 triangles, as in scene_bench
+  for (Eigen::Vector3d& v : dented.vertices)
+    v *= 0.5;
+  const Geometry dented_parts(Shape::from_mesh(dented));
+  const Geometry torus = mesh_geometry("assets/obstacles/torus.obj");
+  const Geometry bracket = mesh_geometry("assets/obstacles/bracket.obj");
+  const Geometry link = mesh_geometry("assets/panda/meshes/link4.obj");
+  const Geometry capsule(Shape::capsule(0.04, 0.1));
+  ASSERT_GT(dented_parts.part_count(), 8);
+  ASSERT_GT(torus.part_count() * dented_parts.part_count(), 512);
+  const std::pair<const Geometry*, const Geometry*> cases[] = {
+      {&link, &dented_parts}, {&capsule, &dented_parts}, {&link, &torus},
+      {&link, &bracket},      {&torus, &dented_parts},   {&dented_parts, &link}};
+  std::mt19937 rng{22};
+  std::uniform_real_distribution<double> reach(0.0, 0.25);
+  int computed = 0, beyond = 0, penetrating = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const auto [a, b] = cases[trial % 6];
+    const Eigen::Isometry3d X_WA = random_pose(rng, 0.02);
+    Eigen::Isometry3d X_WB = random_pose(rng, 0.0);
+    X_WB.translation() = reach(rng) * random_unit(rng);
+    DistanceOptions pruned;
+    pruned.cutoff = trial % 3 == 0 ? 0.05 : std::numeric_limits<double>::infinity();
+    DistanceOptions every = pruned;
+    every.every_part_pair = true;
+    const SignedDistance p = signed_distance(*a, X_WA, *b, X_WB, pruned);
+    const SignedDistance e = signed_distance(*a, X_WA, *b, X_WB, every);
+    ASSERT_EQ(p.status, e.status) << "trial " << trial;
+    if (p.status == SignedDistance::Status::kBeyondCutoff) {
+      ++beyond;
+      continue;
+    }
+    EXPECT_EQ(p.distance, e.distance) << "trial " << trial;
+    EXPECT_TRUE(CompareMatrices(p.p_A_W, e.p_A_W, 1e-9)) << "trial " << trial;
+    ++computed;
+    penetrating += p.distance < 0;
+  }
+  EXPECT_GT(computed, 300);
+  EXPECT_GT(beyond, 20);
+  EXPECT_GT(penetrating, 20);
 }
 
 // Regression: FCL 0.7 evaluates a (shape, BVH) pair as (BVH, shape) and returns the nearest
