@@ -15,6 +15,7 @@ add_library(nsq_collision
   mesh_simplification.cpp
   hacd_decomposition.cpp
   mesh_preparation.cpp
+  cache_file.cpp
 )
 add_library(nsq::collision ALIAS nsq_collision)
 target_include_directories(nsq_collision PUBLIC ${PROJECT_SOURCE_DIR})

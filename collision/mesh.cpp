@@ -1,10 +1,13 @@
 #include "collision/mesh.hpp"
 
+#include "collision/cache_file.hpp"
 #include "collision/convex_hull.hpp"
 #include "collision/mesh_file.hpp"
+#include "collision/mesh_preparation.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/version.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -17,6 +20,7 @@
 #include <iterator>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "core/notes.hpp"
@@ -250,6 +254,65 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
   return convexity_defect(mesh) <= relative_tolerance * diagonal;
 }
 
+// The disk cache of meshes read from files (the folder of collision::cache_directory()): one
+// file per file content and kind (extension) and assimp version, holding what assimp_read
+// gives. Only formats whose geometry is all in the file (OBJ, STL, PLY, OFF; a glTF file's
+// buffers may be other files). Empty when the disk cache is off or the file cannot be read.
+static fs::path read_cache_file(const fs::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".obj" && extension != ".stl" && extension != ".ply" && extension != ".off")
+    return {};
+  const fs::path folder = cache_directory();
+  if (folder.empty()) return {};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  cache_file::Fnv content;
+  content.add(bytes.data(), bytes.size());
+  const std::string kind = "read v1 assimp " + std::to_string(aiGetVersionMajor()) + "." +
+                           std::to_string(aiGetVersionMinor()) + "." +
+                           std::to_string(aiGetVersionRevision()) + " " + extension;
+  cache_file::Fnv settings;
+  settings.add(kind.data(), kind.size());
+  return folder /
+         ("mesh-" + cache_file::hex(content.h) + "-" + cache_file::hex(settings.h) + ".bin");
+}
+
+constexpr char kReadMagic[8] = {'N', 'S', 'Q', 'M', 'E', 'S', 'H', '1'};
+
+static bool read_cached_mesh(const fs::path& file, TriangleMesh& out) {
+  const std::optional<std::string> body = cache_file::read_body(file, kReadMagic);
+  if (!body) return false;
+  cache_file::Reader r(*body);
+  TriangleMesh mesh;
+  std::int64_t dropped = 0;
+  if (!r.pod(dropped) || !r.vectors(mesh.vertices) || !r.triangles(mesh.triangles) ||
+      r.remaining() != 0 || mesh.triangles.empty())
+    return false;
+  const auto count = static_cast<int>(mesh.vertices.size());
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    if ((t.array() < 0).any() || (t.array() >= count).any()) return false;
+  mesh.dropped_non_triangles = static_cast<int>(dropped);
+  out = std::move(mesh);
+  return true;
+}
+
+// A cache that cannot be written is no reason to fail: the mesh is still right.
+static void write_cached_mesh(const TriangleMesh& mesh, const fs::path& file) {
+  cache_file::Writer w(kReadMagic);
+  w.pod<std::int64_t>(mesh.dropped_non_triangles);
+  w.vectors(mesh.vertices);
+  w.triangles(mesh.triangles);
+  try {
+    std::error_code error;
+    fs::create_directories(file.parent_path(), error);
+    cache_file::write_atomically(w.finish(), file);
+  } catch (const std::exception&) {
+  }
+}
+
 // What can be refused before assimp reads the file: missing, not regular, empty, too large, a
 // binary STL declaring too many triangles. MeshError says what, without the file.
 static std::string too_many_triangles(long triangles, const MeshLoadOptions& options) {
@@ -273,16 +336,10 @@ static void check_before_reading(const fs::path& path, const MeshLoadOptions& op
     throw MeshError(too_many_triangles(declared, options));
 }
 
-TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
-  const std::string source = path.string();
+// The file's triangles through assimp, with points and lines dropped (counted) and the checks
+// that need no options. Throws MeshError naming the file.
+static TriangleMesh assimp_read(const std::string& source) {
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
-  try {
-    check_before_reading(path, options);
-  } catch (const MeshError& e) {
-    throw fail(e.what());
-  }
-  refuse_formats_assimp_fails_on(path, source);
-
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.
   const aiScene* scene = nullptr;
@@ -317,7 +374,31 @@ TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoa
     // Points and lines bound no solid: drop them and the vertices only they used.
     mesh.dropped_non_triangles = non_triangles;
     drop_unused_vertices(mesh);
-    core::say_once(source + ": " + std::to_string(non_triangles) +
+  }
+  return mesh;
+}
+
+TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+  const std::string source = path.string();
+  const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
+  try {
+    check_before_reading(path, options);
+  } catch (const MeshError& e) {
+    throw fail(e.what());
+  }
+  refuse_formats_assimp_fails_on(path, source);
+
+  // What assimp read from a file of the same bytes and kind, in an earlier process: assimp's
+  // OBJ reader alone clears and fills a 16 MiB buffer per file, most of a short run's start-up.
+  const fs::path cached = read_cache_file(path);
+  TriangleMesh mesh;
+  if (cached.empty() || !read_cached_mesh(cached, mesh)) {
+    mesh = assimp_read(source);
+    if (!cached.empty()) write_cached_mesh(mesh, cached);
+  }
+  mesh.source = source;
+  if (mesh.dropped_non_triangles > 0) {
+    core::say_once(source + ": " + std::to_string(mesh.dropped_non_triangles) +
                    " point or line elements dropped; the " + std::to_string(mesh.triangles.size()) +
                    " triangles are used");
   }

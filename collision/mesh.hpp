@@ -48,7 +48,9 @@ struct MeshLoadOptions {
 /// `dropped_non_triangles` and said once on stderr. Throws MeshError naming the file when it is
 /// missing, unreadable, empty, holds no triangle, has non-finite vertices, or is degenerate (no
 /// triangle with area, or no extent along some axis). A file is read once per process and options
-/// (again when its size or modification time changes).
+/// (again when its size or modification time changes), and what assimp reads from an OBJ, STL,
+/// PLY or OFF file is kept in the disk cache (collision::cache_directory(), keyed by the file's
+/// bytes, extension and assimp's version), so that later processes do not run assimp on it.
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
 /// How far the mesh is from bounding a convex solid, m: the largest distance by which a vertex

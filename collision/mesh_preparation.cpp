@@ -1,5 +1,7 @@
 #include "collision/mesh_preparation.hpp"
 
+#include "collision/cache_file.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,21 +25,8 @@ namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'N', 'S', 'Q', 'P', 'R', 'E', 'P', '1'};
 
-// FNV-1a, 64 bits, over raw bytes.
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const void* data, size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < size; ++i)
-      h = (h ^ p[i]) * 1099511628211ull;
-  }
-};
-
-std::string hex(std::uint64_t value) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
-  return text;
-}
+using cache_file::Fnv;
+using cache_file::hex;
 
 std::string settings_text(const PreparationOptions& o) {
   std::ostringstream s;
@@ -169,74 +158,6 @@ PreparedMesh compute(const TriangleMesh& mesh, const PreparationOptions& options
   return p;
 }
 
-// Binary writer and reader of the cache format: the magic, then fields in a fixed order, then
-// an FNV-1a checksum of everything before it.
-class Writer {
- public:
-  template <typename T>
-  void pod(const T& value) {
-    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
-  }
-  void text(const std::string& s) {
-    pod<std::uint64_t>(s.size());
-    bytes_.append(s);
-  }
-  void vectors(const std::vector<Eigen::Vector3d>& v) {
-    pod<std::uint64_t>(v.size());
-    for (const Eigen::Vector3d& x : v)
-      bytes_.append(reinterpret_cast<const char*>(x.data()), 3 * sizeof(double));
-  }
-  void triangles(const std::vector<Eigen::Vector3i>& v) {
-    pod<std::uint64_t>(v.size());
-    for (const Eigen::Vector3i& x : v)
-      bytes_.append(reinterpret_cast<const char*>(x.data()), 3 * sizeof(int));
-  }
-  std::string finish() {
-    Fnv sum;
-    sum.add(bytes_.data(), bytes_.size());
-    pod(sum.h);
-    return std::move(bytes_);
-  }
-
- private:
-  std::string bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  bool pod(T& value) {
-    if (bytes_.size() - at_ < sizeof(T)) return false;
-    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return true;
-  }
-  bool text(std::string& s) {
-    std::uint64_t n = 0;
-    if (!pod(n) || bytes_.size() - at_ < n) return false;
-    s.assign(bytes_.data() + at_, n);
-    at_ += n;
-    return true;
-  }
-  template <typename V, int kSize>
-  bool items(std::vector<V>& v) {
-    std::uint64_t n = 0;
-    if (!pod(n) || (bytes_.size() - at_) / kSize < n) return false;
-    v.resize(n);
-    for (V& x : v) {
-      std::memcpy(x.data(), bytes_.data() + at_, kSize);
-      at_ += kSize;
-    }
-    return true;
-  }
-  size_t remaining() const { return bytes_.size() - at_; }
-
- private:
-  const std::string& bytes_;
-  size_t at_ = 0;
-};
-
 std::mutex memory_mutex;
 std::map<std::string, std::shared_ptr<const PreparedMesh>>& memory() {
   static std::map<std::string, std::shared_ptr<const PreparedMesh>> cache;
@@ -276,9 +197,7 @@ std::string preparation_key(const TriangleMesh& mesh, const PreparationOptions& 
 }
 
 void write_prepared(const PreparedMesh& p, const fs::path& file) {
-  Writer w;
-  for (char c : kMagic)
-    w.pod(c);
+  cache_file::Writer w(kMagic);
   w.text(p.key);
   w.pod<std::uint8_t>(p.kind == PreparedMesh::Kind::kConvex ? 0 : 1);
   w.pod<std::uint8_t>(p.simplified ? 1 : 0);
@@ -296,60 +215,25 @@ void write_prepared(const PreparedMesh& p, const fs::path& file) {
   }
   for (double margin : p.margins)
     w.pod(margin);
-  const std::string bytes = w.finish();
-  // A name no other writer uses, in the same folder, then an atomic rename over the target.
-  static std::atomic<unsigned> counter{0};
-  const fs::path temporary =
-      file.string() + ".tmp." + std::to_string(::getpid()) + "." +
-      std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())) + "." +
-      std::to_string(counter++);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw std::runtime_error("cannot write " + temporary.string());
-    }
-  }
-  std::error_code error;
-  fs::rename(temporary, file, error);
-  if (error) {
-    fs::remove(temporary, error);
-    throw std::runtime_error("cannot rename into " + file.string());
-  }
+  cache_file::write_atomically(w.finish(), file);
 }
 
 bool read_prepared(const fs::path& file, const std::string& key, PreparedMesh& out) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < sizeof kMagic + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    return false;
-  Fnv sum;
-  sum.add(bytes.data(), bytes.size() - 8);
-  std::uint64_t stored = 0;
-  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
-  if (stored != sum.h) return false;
-  const std::string body = bytes.substr(sizeof kMagic, bytes.size() - sizeof kMagic - 8);
-  Reader r(body);
+  const std::optional<std::string> body = cache_file::read_body(file, kMagic);
+  if (!body) return false;
+  cache_file::Reader r(*body);
   PreparedMesh p;
   std::uint8_t kind = 0, simplified = 0;
   std::int64_t triangles = 0;
   std::uint64_t parts = 0;
   if (!r.text(p.key) || p.key != key || !r.pod(kind) || !r.pod(simplified) ||
       !r.pod(p.concavity_bound) || !r.pod(p.simplification_error) || !r.pod(p.seconds) ||
-      !r.pod(triangles) || !r.text(p.decomposer) ||
-      !r.items<Eigen::Vector3d, 3 * sizeof(double)>(p.mesh.vertices) ||
-      !r.items<Eigen::Vector3i, 3 * sizeof(int)>(p.mesh.triangles) || !r.pod(parts) ||
-      parts > r.remaining())
+      !r.pod(triangles) || !r.text(p.decomposer) || !r.vectors(p.mesh.vertices) ||
+      !r.triangles(p.mesh.triangles) || !r.pod(parts) || parts > r.remaining())
     return false;
   p.parts.resize(parts);
   for (ConvexHull& hull : p.parts) {
-    if (!r.items<Eigen::Vector3d, 3 * sizeof(double)>(hull.vertices) ||
-        !r.items<Eigen::Vector3i, 3 * sizeof(int)>(hull.triangles))
-      return false;
+    if (!r.vectors(hull.vertices) || !r.triangles(hull.triangles)) return false;
   }
   p.margins.resize(parts);
   for (double& margin : p.margins)

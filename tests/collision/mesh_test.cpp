@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "collision/mesh.hpp"
+#include "collision/mesh_file.hpp"
 #include "test_support.hpp"
 
 namespace nsq::collision {
@@ -120,6 +122,59 @@ TEST(MeshLoader, LineElementsAmongTrianglesAreDroppedAndCounted) {
   EXPECT_EQ(tetra.vertices.size(), 4u);
   EXPECT_EQ(tetra.dropped_non_triangles, 2);
   EXPECT_TRUE(CompareMatrices(tetra.max_corner(), Eigen::Vector3d(1, 1, 1), 0.0));
+}
+
+bool same_bits(const TriangleMesh& a, const TriangleMesh& b) {
+  return a.vertices.size() == b.vertices.size() && a.triangles.size() == b.triangles.size() &&
+         std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * 24) == 0 &&
+         std::memcmp(a.triangles.data(), b.triangles.data(), a.triangles.size() * 12) == 0 &&
+         a.dropped_non_triangles == b.dropped_non_triangles && a.source == b.source;
+}
+
+// The disk cache of read meshes: the second read of a file comes from it (assimp is not run)
+// with the same bits as assimp's, the dropped line elements still counted; a damaged cache
+// file is ignored and rewritten; another file of the same bytes and kind shares the entry.
+TEST(MeshLoader, ReadCacheGivesBitIdenticalMeshes) {
+  namespace fs = std::filesystem;
+  const fs::path folder =
+      fs::temp_directory_path() / ("nsq_mesh_read_cache_" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  const std::string file = source_path("tests/data/panda_hand/meshes/hand_palm_lines.obj");
+  ::setenv("NSQ_CACHE_DIR", "off", 1);
+  const TriangleMesh assimp = read_unscaled_mesh(file, {});
+  ::setenv("NSQ_CACHE_DIR", folder.c_str(), 1);
+  const TriangleMesh first = read_unscaled_mesh(file, {});  // assimp, then written
+  std::vector<fs::path> entries;
+  for (const auto& entry : fs::directory_iterator(folder))
+    entries.push_back(entry.path());
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].filename().string().rfind("mesh-", 0), 0u);
+  const TriangleMesh second = read_unscaled_mesh(file, {});  // from the cache file
+  EXPECT_EQ(assimp.dropped_non_triangles, 19);
+  EXPECT_TRUE(same_bits(assimp, first));
+  EXPECT_TRUE(same_bits(assimp, second));
+  {
+    std::fstream damage(entries[0], std::ios::in | std::ios::out | std::ios::binary);
+    damage.seekp(30);
+    damage.put('\x7f');
+  }
+  EXPECT_TRUE(same_bits(assimp, read_unscaled_mesh(file, {})));
+  EXPECT_TRUE(same_bits(assimp, read_unscaled_mesh(file, {})));
+  // The same bytes under another name: the same entry, the source its own name.
+  std::ifstream in(file, std::ios::binary);
+  TempFile copy("palm_copy.obj", std::string((std::istreambuf_iterator<char>(in)),
+                                             std::istreambuf_iterator<char>()));
+  TriangleMesh copied = read_unscaled_mesh(copy.path(), {});
+  EXPECT_EQ(copied.source, copy.path());
+  copied.source = assimp.source;
+  EXPECT_TRUE(same_bits(assimp, copied));
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+  // The triangle limit speaks on a cached read too.
+  MeshLoadOptions small;
+  small.max_triangles = 10;
+  EXPECT_THROW(read_unscaled_mesh(file, small), MeshError);
+  ::unsetenv("NSQ_CACHE_DIR");
+  fs::remove_all(folder);
 }
 
 TEST(MeshErrors, LinesOnlyIsNoTriangleMesh) {
