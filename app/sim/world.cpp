@@ -136,6 +136,16 @@ class PairCounter : public btOverlappingPairCallback {
   long created = 0;
 };
 
+// Bullet's default pools hold 4 096 contact manifolds and 4 096 collision algorithms, which
+// its constructor allocates and clears: about 25 ms of a short run's start-up (perf, issue
+// 18). An arm and its obstacles use tens; beyond the pools Bullet takes memory from the heap.
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 512;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+  return info;
+}
+
 }  // namespace
 
 struct World::Impl {
@@ -167,7 +177,7 @@ struct World::Impl {
   WorldOptions options;
   long steps = 0;
 
-  btDefaultCollisionConfiguration collision_configuration;
+  btDefaultCollisionConfiguration collision_configuration{small_pools()};
   btCollisionDispatcher dispatcher{&collision_configuration};
   PairCounter pair_counter;  // outlives the broadphase that calls it
   btDbvtBroadphase broadphase;
