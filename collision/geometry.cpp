@@ -591,8 +591,11 @@ Part convex_part(const ConvexHull& hull, double margin = 0.0) {
     for (int cell = 0; cell < static_cast<int>(part.seed_map.size()); ++cell) {
       const Eigen::Vector3d d = seed_direction(cell);
       int best = 0;
-      for (int i = 1; i < n; ++i)
-        if (d.dot(hull.vertices[i]) > d.dot(hull.vertices[best])) best = i;
+      double best_value = d.dot(hull.vertices[0]);
+      for (int i = 1; i < n; ++i) {
+        const double value = d.dot(hull.vertices[i]);
+        if (value > best_value) best_value = value, best = i;
+      }
       part.seed_map[cell] = best;
     }
   }
