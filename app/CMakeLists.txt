@@ -31,6 +31,7 @@ add_library(nsq_app
   report/plot.cpp
   report/quality_map.cpp
   report/replay_page.cpp
+  report/obstacle_preparation_json.cpp
   # cli/: `nsq inspect` and the Slurm job script (the other commands are in the executable below)
   cli/inspect.cpp
   cli/inspect_point.cpp

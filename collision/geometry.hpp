@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "collision/convex_decomposition.hpp"
 #include "collision/mesh.hpp"
+#include "collision/mesh_preparation.hpp"
 
 namespace nsq::collision {
 
@@ -46,11 +46,9 @@ struct Shape {
 enum class NonConvexMesh { kConvexDecomposition, kBvh };
 
 struct GeometryOptions {
-  /// A mesh is convex when is_convex(mesh, convexity_tolerance) holds: no vertex lies more than
-  /// this fraction of the bounding-box diagonal in front of a triangle's plane.
-  double convexity_tolerance = kConvexityTolerance;
   NonConvexMesh non_convex = NonConvexMesh::kConvexDecomposition;
-  DecompositionOptions decomposition;  ///< for NonConvexMesh::kConvexDecomposition
+  /// How a mesh becomes convex parts (convexity test, decomposer, simplification, cache).
+  PreparationOptions preparation;
 };
 
 struct SignedDistance;
@@ -73,8 +71,11 @@ class Geometry {
   int part_count() const;
   /// True for a primitive and for a mesh classified convex.
   bool convex() const;
-  /// m: how far the decomposition's hulls may reach beyond the mesh (0 unless decomposed).
+  /// m: how far the parts may reach beyond the mesh (PreparedMesh::concavity_bound; 0 for a
+  /// primitive or a BVH).
   double concavity() const;
+  /// The mesh's preparation (null for a primitive or a BVH).
+  const PreparedMesh* preparation() const;
   /// Axis-aligned bounds in the body frame, m.
   Eigen::AlignedBox3d bounds() const;
   /// A short human-readable description, e.g. "convex mesh (642 vertices)".
@@ -120,6 +121,9 @@ struct DistanceOptions {
   /// and nearest points (GST_LIBCCD). The reference path: allocates, and its support function
   /// for fcl::Convex allocates on every call. BVH geometry always takes this path.
   bool use_fcl_distance = false;
+  /// Evaluate every part pair, with none skipped by a bound: the reference the pruned search
+  /// (the default) is tested against; the distance is the same.
+  bool every_part_pair = false;
 };
 
 /// Signed distance between A at pose X_WA and B at pose X_WB (body frames in the world), with

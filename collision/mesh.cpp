@@ -1,17 +1,26 @@
 #include "collision/mesh.hpp"
 
+#include "collision/cache_file.hpp"
+#include "collision/convex_hull.hpp"
 #include "collision/mesh_file.hpp"
+#include "collision/mesh_preparation.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/version.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "core/notes.hpp"
@@ -85,6 +94,27 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
   }
 }
 
+// Joins vertices at exactly the same position. assimp joins only vertices that agree in every
+// attribute, so a file with per-face normals (every STL, many OBJ exports) comes out as a
+// triangle soup; welded, its triangles share their edges, which simplification needs.
+void weld(TriangleMesh& mesh) {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<int> remap(mesh.vertices.size());
+  std::vector<Eigen::Vector3d> kept;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = mesh.vertices[v];
+    const auto [it, fresh] =
+        index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(kept.size()));
+    if (fresh) kept.push_back(p);
+    remap[v] = it->second;
+  }
+  for (Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k)
+      if (t[k] >= 0 && t[k] < static_cast<int>(remap.size())) t[k] = remap[t[k]];
+  }
+  mesh.vertices.swap(kept);
+}
+
 // Removes the vertices no triangle uses and renumbers the triangles.
 void drop_unused_vertices(TriangleMesh& mesh) {
   std::vector<int> index(mesh.vertices.size(), -1);
@@ -100,6 +130,19 @@ void drop_unused_vertices(TriangleMesh& mesh) {
     }
   }
   mesh.vertices.swap(kept);
+}
+
+// The triangle count a binary STL declares (bytes 80-83, little-endian) when the file's size is
+// exactly that of a binary STL with that many triangles (84 + 50 n bytes), else -1. It lets an
+// over-large file be refused before assimp reads it.
+long binary_stl_triangles(const fs::path& path, std::uintmax_t bytes) {
+  if (bytes < 84) return -1;
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[84];
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return -1;
+  const std::uint64_t count = std::uint64_t{header[80]} | std::uint64_t{header[81]} << 8 |
+                              std::uint64_t{header[82]} << 16 | std::uint64_t{header[83]} << 24;
+  return bytes == 84 + 50 * count ? static_cast<long>(count) : -1;
 }
 
 // Files assimp 5.2 (Debian 12) does not survive, refused before it sees them; each was found by
@@ -165,16 +208,43 @@ double TriangleMesh::volume() const {
 }
 
 double convexity_defect(const TriangleMesh& mesh) {
+  // The largest n·v over the vertices is the largest over their hull's vertices, found by hill
+  // climbing over the hull's edges (on a convex polytope a local maximum is global).
+  ConvexHull hull;
+  try {
+    hull = convex_hull(mesh.vertices);
+  } catch (const DegenerateHullError&) {
+    hull.vertices = mesh.vertices;  // flat: every vertex, each its own neighbour list below
+  }
+  const int n = static_cast<int>(hull.vertices.size());
+  std::vector<std::vector<int>> neighbours(n);
+  for (const Eigen::Vector3i& t : hull.triangles) {
+    for (int e = 0; e < 3; ++e)
+      neighbours[t[e]].push_back(t[(e + 1) % 3]);
+  }
+  const bool walk = !hull.triangles.empty();
+  int start = 0;
   double defect = 0.0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
     const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    const Eigen::Vector3d n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
-    const double length = n.norm();
+    const Eigen::Vector3d normal = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+    const double length = normal.norm();
     if (length == 0.0) continue;
-    const Eigen::Vector3d unit = n / length;
-    for (const Eigen::Vector3d& v : mesh.vertices) {
-      defect = std::max(defect, unit.dot(v - a));
+    const Eigen::Vector3d unit = normal / length;
+    double best = unit.dot(hull.vertices[start]);
+    if (walk) {
+      for (int current = -1; current != start;) {
+        current = start;
+        for (int next : neighbours[current]) {
+          const double value = unit.dot(hull.vertices[next]);
+          if (value > best) best = value, start = next;
+        }
+      }
+    } else {
+      for (const Eigen::Vector3d& v : hull.vertices)
+        best = std::max(best, unit.dot(v));
     }
+    defect = std::max(defect, best - unit.dot(a));
   }
   return defect;
 }
@@ -184,21 +254,92 @@ bool is_convex(const TriangleMesh& mesh, double relative_tolerance) {
   return convexity_defect(mesh) <= relative_tolerance * diagonal;
 }
 
-TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
-  const std::string source = path.string();
-  const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
-  std::error_code error;
-  if (!fs::exists(path, error)) throw fail("no such mesh file");
-  if (!fs::is_regular_file(path, error)) throw fail("not a regular file");
-  const std::uintmax_t bytes = fs::file_size(path, error);
-  if (error) throw fail("cannot read the file size: " + error.message());
-  if (bytes == 0) throw fail("the file is empty");
-  if (bytes > options.max_file_bytes) {
-    throw fail("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
-               std::to_string(options.max_file_bytes));
-  }
-  refuse_formats_assimp_fails_on(path, source);
+// The disk cache of meshes read from files (the folder of collision::cache_directory()): one
+// file per file content and kind (extension) and assimp version, holding what assimp_read
+// gives. Only formats whose geometry is all in the file (OBJ, STL, PLY, OFF; a glTF file's
+// buffers may be other files). Empty when the disk cache is off or the file cannot be read.
+static fs::path read_cache_file(const fs::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".obj" && extension != ".stl" && extension != ".ply" && extension != ".off")
+    return {};
+  const fs::path folder = cache_directory();
+  if (folder.empty()) return {};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  cache_file::Fnv content;
+  content.add(bytes.data(), bytes.size());
+  const std::string kind = "read v1 assimp " + std::to_string(aiGetVersionMajor()) + "." +
+                           std::to_string(aiGetVersionMinor()) + "." +
+                           std::to_string(aiGetVersionRevision()) + " " + extension;
+  cache_file::Fnv settings;
+  settings.add(kind.data(), kind.size());
+  return folder /
+         ("mesh-" + cache_file::hex(content.h) + "-" + cache_file::hex(settings.h) + ".bin");
+}
 
+constexpr char kReadMagic[8] = {'N', 'S', 'Q', 'M', 'E', 'S', 'H', '1'};
+
+static bool read_cached_mesh(const fs::path& file, TriangleMesh& out) {
+  const std::optional<std::string> body = cache_file::read_body(file, kReadMagic);
+  if (!body) return false;
+  cache_file::Reader r(*body);
+  TriangleMesh mesh;
+  std::int64_t dropped = 0;
+  if (!r.pod(dropped) || !r.vectors(mesh.vertices) || !r.triangles(mesh.triangles) ||
+      r.remaining() != 0 || mesh.triangles.empty())
+    return false;
+  const auto count = static_cast<int>(mesh.vertices.size());
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    if ((t.array() < 0).any() || (t.array() >= count).any()) return false;
+  mesh.dropped_non_triangles = static_cast<int>(dropped);
+  out = std::move(mesh);
+  return true;
+}
+
+// A cache that cannot be written is no reason to fail: the mesh is still right.
+static void write_cached_mesh(const TriangleMesh& mesh, const fs::path& file) {
+  cache_file::Writer w(kReadMagic);
+  w.pod<std::int64_t>(mesh.dropped_non_triangles);
+  w.vectors(mesh.vertices);
+  w.triangles(mesh.triangles);
+  try {
+    std::error_code error;
+    fs::create_directories(file.parent_path(), error);
+    cache_file::write_atomically(w.finish(), file);
+  } catch (const std::exception&) {
+  }
+}
+
+// What can be refused before assimp reads the file: missing, not regular, empty, too large, a
+// binary STL declaring too many triangles. MeshError says what, without the file.
+static std::string too_many_triangles(long triangles, const MeshLoadOptions& options) {
+  return "it has " + std::to_string(triangles) + " triangles, more than the limit of " +
+         std::to_string(options.max_triangles) +
+         " (nsq simplifies large meshes itself, but not beyond this)";
+}
+
+static void check_before_reading(const fs::path& path, const MeshLoadOptions& options) {
+  std::error_code error;
+  if (!fs::exists(path, error)) throw MeshError("no such mesh file");
+  if (!fs::is_regular_file(path, error)) throw MeshError("not a regular file");
+  const std::uintmax_t bytes = fs::file_size(path, error);
+  if (error) throw MeshError("cannot read the file size: " + error.message());
+  if (bytes == 0) throw MeshError("the file is empty");
+  if (bytes > options.max_file_bytes) {
+    throw MeshError("the file has " + std::to_string(bytes) + " bytes, more than the limit of " +
+                    std::to_string(options.max_file_bytes));
+  }
+  if (const long declared = binary_stl_triangles(path, bytes); declared > options.max_triangles)
+    throw MeshError(too_many_triangles(declared, options));
+}
+
+// The file's triangles through assimp, with points and lines dropped (counted) and the checks
+// that need no options. Throws MeshError naming the file.
+static TriangleMesh assimp_read(const std::string& source) {
+  const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
   Assimp::Importer importer;
   // Points and lines are kept apart (SortByPType) so that they can be reported.
   const aiScene* scene = nullptr;
@@ -233,15 +374,36 @@ TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoa
     // Points and lines bound no solid: drop them and the vertices only they used.
     mesh.dropped_non_triangles = non_triangles;
     drop_unused_vertices(mesh);
-    core::say_once(source + ": " + std::to_string(non_triangles) +
+  }
+  return mesh;
+}
+
+TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+  const std::string source = path.string();
+  const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
+  try {
+    check_before_reading(path, options);
+  } catch (const MeshError& e) {
+    throw fail(e.what());
+  }
+  refuse_formats_assimp_fails_on(path, source);
+
+  // What assimp read from a file of the same bytes and kind, in an earlier process: assimp's
+  // OBJ reader alone clears and fills a 16 MiB buffer per file, most of a short run's start-up.
+  const fs::path cached = read_cache_file(path);
+  TriangleMesh mesh;
+  if (cached.empty() || !read_cached_mesh(cached, mesh)) {
+    mesh = assimp_read(source);
+    if (!cached.empty()) write_cached_mesh(mesh, cached);
+  }
+  mesh.source = source;
+  if (mesh.dropped_non_triangles > 0) {
+    core::say_once(source + ": " + std::to_string(mesh.dropped_non_triangles) +
                    " point or line elements dropped; the " + std::to_string(mesh.triangles.size()) +
                    " triangles are used");
   }
-  if (static_cast<long>(mesh.triangles.size()) > options.max_triangles) {
-    throw fail("it has " + std::to_string(mesh.triangles.size()) +
-               " triangles, more than the limit of " + std::to_string(options.max_triangles) +
-               ": simplify it (a collision mesh needs hundreds)");
-  }
+  if (static_cast<long>(mesh.triangles.size()) > options.max_triangles)
+    throw fail(too_many_triangles(static_cast<long>(mesh.triangles.size()), options));
   return mesh;
 }
 
@@ -255,6 +417,7 @@ TriangleMesh scale_mesh(TriangleMesh mesh, const Eigen::Vector3d& scale) {
     if (!v.allFinite()) throw fail("a vertex is not finite (NaN or infinite)");
   }
 
+  weld(mesh);
   // Zero-area triangles carry no surface; drop them and keep count.
   const Eigen::Vector3d extent = mesh.max_corner() - mesh.min_corner();
   const double area_tolerance = 1e-14 * extent.squaredNorm();
@@ -278,10 +441,41 @@ TriangleMesh scale_mesh(TriangleMesh mesh, const Eigen::Vector3d& scale) {
 }
 
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
+  // The same file with the same options is read once per process (a run reads each link mesh
+  // for the checks, the physics and the distances; assimp clears a 16 MB buffer per OBJ file).
+  // The key holds the file's size and modification time, so an edited file is read again.
   if (!options.scale.allFinite() || !(options.scale.array() > 0).all()) {
     throw MeshError(path.string() + ": the scale must be finite and > 0 on every axis");
   }
-  return scale_mesh(read_unscaled_mesh(path, options), options.scale);
+  std::error_code error;
+  const auto bytes = fs::file_size(path, error);
+  const auto modified = fs::last_write_time(path, error);
+  if (error) return scale_mesh(read_unscaled_mesh(path, options), options.scale);
+  std::string key = fs::absolute(path).lexically_normal().string();
+  const auto add = [&key](const void* data, size_t size) {
+    key.append(static_cast<const char*>(data), size);
+  };
+  add(&bytes, sizeof bytes);
+  const auto ticks = modified.time_since_epoch().count();
+  add(&ticks, sizeof ticks);
+  add(options.scale.data(), 3 * sizeof(double));
+  add(&options.max_file_bytes, sizeof options.max_file_bytes);
+  add(&options.max_triangles, sizeof options.max_triangles);
+  static std::mutex mutex;
+  static std::map<std::string, TriangleMesh> loaded;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = loaded.find(key);
+    if (found != loaded.end()) {
+      TriangleMesh copy = found->second;
+      copy.source = path.string();
+      return copy;
+    }
+  }
+  TriangleMesh mesh = scale_mesh(read_unscaled_mesh(path, options), options.scale);
+  const std::lock_guard<std::mutex> lock(mutex);
+  loaded.emplace(key, mesh);
+  return mesh;
 }
 
 }  // namespace nsq::collision

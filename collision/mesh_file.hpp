@@ -17,7 +17,8 @@ namespace nsq::collision {
 TriangleMesh read_unscaled_mesh(const std::filesystem::path& path, const MeshLoadOptions& options);
 
 /// `mesh` scaled per axis, then checked as load_mesh checks it: a finite scale > 0, finite
-/// vertices, zero-area triangles dropped (counted), not every triangle degenerate, not flat.
+/// vertices, vertices at the same position joined, zero-area triangles dropped (counted), not
+/// every triangle degenerate, not flat.
 /// Throws MeshError naming mesh.source.
 TriangleMesh scale_mesh(TriangleMesh mesh, const Eigen::Vector3d& scale);
 

@@ -62,7 +62,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const bool convex = count <= kMaxHullTriangles && nsq::collision::is_convex(mesh);
     if (convex || count <= kMaxDecompositionTriangles) {
       nsq::collision::GeometryOptions options;
-      options.decomposition.max_parts = kMaxParts;
+      options.preparation.plane_cut.max_parts = kMaxParts;
+      options.preparation.disk_cache = false;  // one input's geometry is never wanted again
       const nsq::collision::Geometry geometry(nsq::collision::Shape::from_mesh(std::move(mesh)),
                                               options);
       if (geometry.part_count() < 1) __builtin_trap();

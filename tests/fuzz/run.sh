@@ -18,6 +18,9 @@ export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp"
 # readers' targets run about twice as fast here. A use after free is still caught while the
 # freed block is among the last 16 MiB freed (one input's worth many times over).
 export ASAN_OPTIONS="quarantine_size_mb=16:max_malloc_fill_size=0"
+# Mutated meshes are prepared once each: no disk cache of their geometry (collision/
+# mesh_preparation.hpp), which would otherwise fill the user's cache folder.
+export NSQ_CACHE_DIR=off
 mkdir -p "$build/findings"
 for target in "$@"; do
   case $target in
