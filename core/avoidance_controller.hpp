@@ -28,6 +28,10 @@
 // T-RO 31(3), 2015, §III (position, velocity and acceleration limits turned into acceleration
 // bounds); where they saturate the critical joints one at a time, this controller scales the
 // null-space term as a whole, which keeps the primary task exact and treats every joint alike.
+// The bounds predict the plant with τ̂_ext, the torque it received beyond the last command
+// (external_torque_filter), so they brake against a push or a model error; where even so a
+// joint would pass override_fraction of its velocity limit, the joint limits override the task
+// in the joint space (the only term that moves the end effector, and only then).
 //
 // `safety` priority (Priority): below avoidance.critical_distance a pair's activation λ rises
 // smoothly (C¹) from 0 to 1 over the transition width; the λ part of its force is applied past
