@@ -390,7 +390,6 @@ void override_task(const Model& model, const JointLimitOptions& limits, Controll
     }
   }
   if (!any) return;
-  ++data.override_ticks;
   data.tau_override.noalias() = a * data.accel_base;
   data.tau += data.tau_override;
 }

@@ -215,7 +215,6 @@ struct ControllerData {
   Eigen::MatrixXd mass_previous;  ///< A at the last tick (for τ̂_ext)
   Eigen::VectorXd bias_previous;  ///< h + g at the last tick, N·m (for τ̂_ext)
   Eigen::VectorXd tau_override;   ///< the joint limits' torque over the task this tick, N·m
-  long override_ticks = 0;        ///< ticks in which the joint limits overrode the task
   bool has_previous = false;      ///< v_previous holds a tick
   // Scratch.
   Eigen::MatrixXd j_p, j_s;

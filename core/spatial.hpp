@@ -2,10 +2,20 @@
 // Spatial-vector helpers for the world-frame algorithms (linear part first).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "core/data.hpp"
 
 namespace nsq::core {
+
+/// The rotation of roll, pitch, yaw about the fixed x, y, z axes (URDF's rpy):
+/// R = R_z(yaw) R_y(pitch) R_x(roll).
+inline Eigen::Matrix3d rpy_rotation(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
 
 /// [v]× such that skew(v) * w = v × w.
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {

@@ -16,6 +16,7 @@
 #include "collision/mesh.hpp"
 #include "collision/scene.hpp"
 #include "core/kinematics.hpp"
+#include "core/spatial.hpp"
 
 namespace nsq::app {
 namespace {
@@ -32,10 +33,7 @@ Eigen::Isometry3d parse_pose(const std::string& text, int index) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = v.head<3>();
   if (v.size() == 6) {
-    pose.linear() = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
+    pose.linear() = core::rpy_rotation(v[3], v[4], v[5]);
   }
   return pose;
 }

@@ -19,6 +19,7 @@
 #include "app/files/yaml_reader.hpp"
 #include "collision/scene.hpp"
 #include "core/model_perturbation.hpp"
+#include "core/spatial.hpp"
 #include "core/urdf_loader.hpp"
 
 namespace nsq::app {
@@ -51,10 +52,7 @@ Eigen::Isometry3d read_pose(MapReader& reader, const std::string& key) {
   MapReader pose_reader(reader.file(), value, reader.qualified(key));
   pose.translation() = pose_reader.vector3("position", Eigen::Vector3d::Zero());
   const Eigen::Vector3d rpy = pose_reader.vector3("rpy", Eigen::Vector3d::Zero());
-  pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                   Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                   Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                      .toRotationMatrix();
+  pose.linear() = core::rpy_rotation(rpy.x(), rpy.y(), rpy.z());
   pose_reader.finish();
   return pose;
 }

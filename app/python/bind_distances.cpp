@@ -14,6 +14,7 @@
 #include "collision/mesh.hpp"
 #include "collision/scene.hpp"
 #include "core/kinematics.hpp"
+#include "core/spatial.hpp"
 
 namespace nsq::python {
 namespace {
@@ -36,10 +37,7 @@ Eigen::Isometry3d obstacle_pose(const py::handle& value, size_t index) {
   const Eigen::VectorXd v = vector_argument(value, shape == "(3,)" ? 3 : 6, what);
   pose.translation() = v.head<3>();
   if (v.size() == 6) {
-    pose.linear() = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
+    pose.linear() = core::rpy_rotation(v[3], v[4], v[5]);
   }
   return pose;
 }

@@ -90,6 +90,17 @@ PrincipalInertia principal_inertia(const core::Inertial& inertial) {
   return result;
 }
 
+// Bullet's hull of a mesh's vertices, without margin (contacts on the true surface).
+std::unique_ptr<btConvexHullShape> hull_shape(const collision::TriangleMesh& mesh) {
+  auto hull = std::make_unique<btConvexHullShape>(mesh.vertices.front().data(),
+                                                  static_cast<int>(mesh.vertices.size()),
+                                                  static_cast<int>(sizeof(Eigen::Vector3d)));
+  hull->optimizeConvexHull();
+  hull->setMargin(kShapeMargin);
+  hull->recalcLocalAabb();
+  return hull;
+}
+
 /// A link's collision shape and where it sits in the collision element's frame (a capsule
 /// found in a mesh need not be centred on the mesh frame's z axis).
 struct LinkShape {
@@ -111,13 +122,7 @@ LinkShape mesh_shape(const core::CollisionGeometry& geometry, bool capsules) {
       return result;
     }
   }
-  auto hull = std::make_unique<btConvexHullShape>(mesh.vertices.front().data(),
-                                                  static_cast<int>(mesh.vertices.size()),
-                                                  static_cast<int>(sizeof(Eigen::Vector3d)));
-  hull->optimizeConvexHull();
-  hull->setMargin(kShapeMargin);
-  hull->recalcLocalAabb();
-  result.shape = std::move(hull);
+  result.shape = hull_shape(mesh);
   return result;
 }
 
@@ -398,13 +403,7 @@ int World::add_obstacle(const collision::TriangleMesh& mesh, const Eigen::Isomet
   }
   auto obstacle = std::make_unique<Impl::Obstacle>();
   if (convex) {
-    auto hull = std::make_unique<btConvexHullShape>(mesh.vertices.front().data(),
-                                                    static_cast<int>(mesh.vertices.size()),
-                                                    static_cast<int>(sizeof(Eigen::Vector3d)));
-    hull->optimizeConvexHull();
-    hull->setMargin(kShapeMargin);
-    hull->recalcLocalAabb();
-    obstacle->shape = std::move(hull);
+    obstacle->shape = hull_shape(mesh);
   } else {
     obstacle->vertices.reserve(3 * mesh.vertices.size());
     for (const Eigen::Vector3d& v : mesh.vertices) {

@@ -133,42 +133,43 @@ TEST(PositionLimit, TheJointBrakesBeforeItsLimit) {
   EXPECT_LT(closest(false), 0.005);
 }
 
+// In both modes the obstacle touches, and the arm keeps its limits (no reflex).
+void ExpectTouchedWithinTheLimits(const Scenario& scenario) {
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary s = run(scenario, mode);
+    EXPECT_GT(s.contact_steps, 0) << core::mode_name(mode);
+    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
+    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
+  }
+}
+
+// A run that broke a velocity limit, and stopped on it.
+void ExpectVelocityReflex(const RunSummary& s) {
+  EXPECT_GT(*s.max_joint_speed_ratio, 1.0);
+  ASSERT_TRUE(s.reflex.has_value());
+  EXPECT_EQ(s.reflex->limit, "velocity");
+}
+
 // A box pushing the wrist (link 7, which the null space cannot move) for seconds: the push
 // drives a self-motion the controller's model does not know of. With the external-torque
 // estimate the joint bounds see it and brake; without it (the bounds and the override then trust
 // the model alone) joint 1 runs past its velocity limit, or, overridden, into its position limit.
 TEST(ExternalTorque, TheBoundsBrakeAgainstAPushTheModelDoesNotKnow) {
   Scenario scenario = held("wrist_push");
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary s = run(scenario, mode);
-    EXPECT_GT(s.contact_steps, 0) << core::mode_name(mode);
-    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
-    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
-  }
+  ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.external_torque_filter = 0.0;
   EXPECT_TRUE(run(scenario).reflex.has_value());
   scenario.controller.limits.override_fraction = 0.0;
-  const RunSummary off = run(scenario);
-  EXPECT_GT(*off.max_joint_speed_ratio, 1.0);
-  ASSERT_TRUE(off.reflex.has_value());
-  EXPECT_EQ(off.reflex->limit, "velocity");
+  ExpectVelocityReflex(run(scenario));
 }
 
 // A cylinder driving into the elbow at 21 cm/s: the hit throws joint 3 past its velocity
 // limit faster than the null-space bounds can brake; the joint-space override keeps it.
 TEST(Override, TheJointLimitsOverrideTheTaskWhenAHitOverwhelmsTheNullSpace) {
   Scenario scenario = held("forearm_hit");
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary s = run(scenario, mode);
-    EXPECT_GT(s.contact_steps, 0) << core::mode_name(mode);
-    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
-    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
-  }
+  ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.override_fraction = 0.0;
-  const RunSummary off = run(scenario);
-  EXPECT_GT(*off.max_joint_speed_ratio, 1.0);
-  ASSERT_TRUE(off.reflex.has_value());
-  EXPECT_EQ(off.reflex->limit, "velocity");
+  ExpectVelocityReflex(run(scenario));
 }
 
 // Where the null space cannot move the elbow aside, strict priority lets the sphere touch; safety
