@@ -2,9 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
+#include "core/bounded_matrix.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 #include "core/null_space_quality.hpp"
@@ -151,10 +153,12 @@ ControllerData::ControllerData(const Model& model)
   bias_previous = Eigen::VectorXd::Zero(n);
   mass_previous = Eigen::MatrixXd::Zero(n, n);
   j_n = Eigen::RowVectorXd::Zero(n);
+  j_critical = Eigen::RowVectorXd::Zero(n);
   for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
                              &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
+  active_previous.reserve(active.capacity());
 }
 
 void hold_current_pose(const Model& model, int ee, ControllerData& data,
@@ -169,6 +173,8 @@ void reset_torque_history(const Model& model, const ControllerOptions& options,
   data.tau_avoidance_previous.setZero();
   data.tau_external.setZero();
   data.has_previous = false;
+  data.active.clear();  // no distance rate carries over from before the start
+  data.active_previous.clear();
 }
 
 void hold_tracking_origin(const Model& model, const TrackingTaskOptions& tracking,
@@ -188,14 +194,31 @@ void compute_control(const Model& model, int ee, const ControllerOptions& option
 
 namespace {
 
-// λ(ρ) of `safety` priority: 0 above the critical distance, 1 a transition below it, a C¹
-// smoothstep between; always 0 under `strict`.
-double activation(const PriorityOptions& priority, double distance) {
+// λ of `safety` priority at distance ρ closing at ρ̇: a C¹ smoothstep from 0 at the critical
+// distance to 1 a transition below it, of the distance the link keeps if it brakes the approach
+// from now at `braking` (ρ − ρ̇²/2b when ρ̇ < 0); always 0 under `strict`.
+double activation(const PriorityOptions& priority, double distance, double rate, double braking) {
   if (priority.priority != Priority::kSafety) return 0.0;
-  const double x = (priority.critical_distance - distance) / priority.transition;
+  const double stopping = rate < 0.0 ? rate * rate / (2.0 * braking) : 0.0;
+  const double x = (priority.critical_distance - (distance - stopping)) / priority.transition;
   if (!(x > 0.0)) return 0.0;
   if (x >= 1.0) return 1.0;
   return x * x * (3.0 - 2.0 * x);
+}
+
+// ρ̇ of a pair: the change of its distance since the last tick's (the same link and obstacle),
+// first-order filtered over kRateFilter; without one, the link point's own speed along the
+// normal (an obstacle taken as still).
+constexpr double kRateFilter = 0.005;  // s
+double distance_rate(const ControllerData& data, const LinkProximity& p, double dt,
+                     double own_rate) {
+  if (!(dt > 0.0)) return own_rate;
+  for (const LinkAvoidance& last : data.active_previous) {
+    if (last.link != p.link || last.obstacle != p.obstacle) continue;
+    const double raw = (p.distance - last.distance) / dt;
+    return last.distance_rate + dt / (kRateFilter + dt) * (raw - last.distance_rate);
+  }
+  return own_rate;
 }
 
 // Primary task (operational-space PD with J̇_P q̇ cancelled) plus h + g, into data.tau_task.
@@ -230,14 +253,15 @@ void primary_task(const Model& model, int ee, const ControllerOptions& options,
   data.tau_task += h_plus_g;
 }
 
-// One term per link–obstacle pair within ρ_0: the mode's force through the projector (summed
-// into tau_secondary), under safety priority the activated share of F_obs past it (tau_direct).
-// Returns the index in data.active of the pair with the largest activation (−1: none).
+// One term per link–obstacle pair within ρ_0: the mode's force through the projector, (1 − λ)
+// of it under safety priority (summed into tau_secondary). Returns the index in data.active of
+// the pair with the largest activation (−1: none).
 int avoidance_terms(const Model& model, const ControllerOptions& options, ControllerData& data,
-                    const std::vector<LinkProximity>& proximities) {
+                    const std::vector<LinkProximity>& proximities,
+                    const Eigen::Ref<const Eigen::VectorXd>& v, double dt) {
   Data& d = data.dynamics;
   data.tau_secondary.setZero();
-  data.tau_direct.setZero();
+  data.active_previous.swap(data.active);
   data.active.clear();
   data.activation = 0.0;
   int critical = -1;
@@ -252,6 +276,7 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
     out.obstacle = p.obstacle;
     out.distance = p.distance;
     out.point = p.p_link;
+    out.normal = p.normal;
     out.raw_force = repulsive_force(p.distance, p.normal, options.field);
     world_point_jacobian(model, d, p.link, p.p_link, data.j_s);
     const NullSpaceQuality quality = null_space_quality(data.projector, data.j_s);
@@ -262,16 +287,20 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
     const ProjectedForce projected = projected_force(quality, out.raw_force, options.projection);
     out.angle = std::acos(std::clamp(projected.alignment, 0.0, 1.0));
     out.applied_force = mode_force(options.mode, out.raw_force, projected.force.head<3>());
-    out.activation = activation(options.priority, p.distance);
+    Eigen::Vector3d point_velocity;
+    point_velocity.noalias() = data.j_s * v;
+    out.distance_rate = distance_rate(data, p, dt, p.normal.dot(point_velocity));
+    if (options.priority.priority == Priority::kSafety) {
+      data.j_n.noalias() = p.normal.transpose() * data.j_s;
+      out.activation = activation(options.priority, p.distance, out.distance_rate,
+                                  options.priority.yield_acceleration);
+    }
     data.tau_secondary.noalias() +=
         (1.0 - out.activation) * (data.j_s.transpose() * out.applied_force);
-    if (out.activation > 0.0) {
-      data.tau_direct.noalias() += out.activation * (data.j_s.transpose() * out.raw_force);
-      if (out.activation > data.activation) {
-        data.activation = out.activation;
-        critical = static_cast<int>(data.active.size());
-        data.j_n.noalias() = p.normal.transpose() * data.j_s;
-      }
+    if (out.activation > data.activation) {
+      data.activation = out.activation;
+      critical = static_cast<int>(data.active.size());
+      data.j_critical = data.j_n;
     }
     data.active.push_back(out);
   }
@@ -281,13 +310,78 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
 // Safety priority: the task torque's share that accelerates the critical link towards its
 // obstacle, λ-weighted, is removed (τ −= λ J_nᵀ min(0, J_n A⁻¹ τ) / (J_n A⁻¹ J_nᵀ)).
 void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
-  data.accel_step = data.j_n.transpose();
+  data.accel_step = data.j_critical.transpose();
   data.llt.solveInPlace(data.accel_step);  // A⁻¹ J_nᵀ
-  const double inverse_mass = data.j_n.dot(data.accel_step);
+  const double inverse_mass = data.j_critical.dot(data.accel_step);
   if (!(inverse_mass > 0.0)) return;
   const double normal_accel = data.accel_step.dot(data.tau_task - h_plus_g);
   if (normal_accel >= 0.0) return;
-  data.tau_task.noalias() -= (data.activation * normal_accel / inverse_mass) * data.j_n.transpose();
+  data.tau_task.noalias() -=
+      (data.activation * normal_accel / inverse_mass) * data.j_critical.transpose();
+}
+
+// Safety priority: each activated pair is a unilateral constraint on its link point's normal
+// acceleration, ρ̈_i ≥ ρ̈_d,i − (1 − λ_i) M with ρ̈_d = clamp(2ω(min(ω(ρ_c − ρ)/2, v_s) − ρ̇), 0,
+// a_max) (a critically damped return to the critical distance at most at the separation speed
+// v_s) and M = 2 a_max (at λ = 1 the constraint is ρ̈_d itself; as λ falls it relaxes continuously,
+// so that the force grows from 0), held by forces f_i ≥ 0 along the normals at the points, τ_direct
+// = Σ J_n,iᵀ f_i. The f_i are solved together (projected Gauss–Seidel on ρ̈ = ρ̈_rest + G f, G = J_n
+// A⁻¹ J_nᵀ, as a contact solver does), so that one link's yield does not push another into its
+// obstacle; ρ̈_rest = J_n A⁻¹ (τ_task − h − g + τ̂_ext) + n·J̇ q̇ is the normal acceleration without
+// them. At most kMaxDof pairs (those first in data.active) take part. Fills data.tau_direct and
+// each pair's yield_acceleration.
+void yield_avoidance(const Model& model, const ControllerOptions& options, ControllerData& data,
+                     const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g) {
+  data.tau_direct.setZero();
+  const PriorityOptions& priority = options.priority;
+  const double omega = priority.yield_bandwidth;
+  const double relax = 2.0 * priority.yield_acceleration;
+  const int n = model.nq();
+  JointMatrix rows(n, kMaxDof), weighted(n, kMaxDof);  // J_n,iᵀ and A⁻¹ J_n,iᵀ per column
+  JointVector target(kMaxDof), force(kMaxDof);
+  std::array<LinkAvoidance*, kMaxDof> pairs{};
+  data.tau_base = data.tau_task - h_plus_g + data.tau_external;  // scratch: the rest's torque
+  int m = 0;
+  for (LinkAvoidance& pair : data.active) {
+    if (!(pair.activation > 0.0) || m == kMaxDof) continue;
+    world_point_jacobian(model, data.dynamics, pair.link, pair.point, data.j_s);
+    rows.col(m).noalias() = data.j_s.transpose() * pair.normal;
+    data.accel_step = rows.col(m);
+    data.llt.solveInPlace(data.accel_step);  // A⁻¹ J_nᵀ
+    if (!(rows.col(m).dot(data.accel_step) > 0.0)) continue;
+    weighted.col(m) = data.accel_step;
+    const double rest =
+        data.accel_step.dot(data.tau_base) + pair.normal.dot(world_point_bias_acceleration(
+                                                 model, data.dynamics, pair.link, pair.point, v));
+    const double separation =
+        std::min(0.5 * omega * (priority.critical_distance - pair.distance), priority.yield_speed);
+    const double desired = std::clamp(2.0 * omega * (separation - pair.distance_rate), 0.0,
+                                      priority.yield_acceleration);
+    target[m] = desired - (1.0 - pair.activation) * relax - rest;  // what the forces must add
+    force[m] = 0.0;
+    pairs[m] = &pair;
+    ++m;
+  }
+  if (m == 0) return;
+  JointMatrix coupling(m, m);  // G
+  coupling.noalias() = rows.leftCols(m).transpose() * weighted.leftCols(m);
+  for (int sweep = 0; sweep < 16; ++sweep) {
+    double change = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double added = coupling.row(i).dot(force.head(m));
+      const double next = std::max(0.0, force[i] + (target[i] - added) / coupling(i, i));
+      change = std::max(change, std::abs(next - force[i]));
+      force[i] = next;
+    }
+    if (change < 1e-9) break;
+  }
+  data.accel_step.setZero();  // the yield's joint acceleration A⁻¹ J_nᵀ f
+  for (int i = 0; i < m; ++i) {
+    data.tau_direct.noalias() += force[i] * rows.col(i);
+    data.accel_step.noalias() += force[i] * weighted.col(i);
+  }
+  for (int i = 0; i < m; ++i)
+    pairs[i]->yield_acceleration = rows.col(i).dot(data.accel_step);
 }
 
 // The speeds [v_lo, v_hi] joint i may have at q: `fraction` of its velocity limit, and the speed
@@ -525,8 +619,12 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   ProjectorOptions projector_options = options.projector_options;
   projector_options.task_singular_values = false;  // nothing below reads J_P's σ
   data.projector = nullspace_projector(options.projector, data.j_p, a, projector_options);
-  const int critical = avoidance_terms(model, options, data, proximities);
-  if (critical >= 0) yield_task(data, h_plus_g);
+  const int critical = avoidance_terms(model, options, data, proximities, v, dt);
+  data.tau_direct.setZero();
+  if (critical >= 0) {
+    yield_task(data, h_plus_g);
+    yield_avoidance(model, options, data, v, h_plus_g);
+  }
   if (options.tracking.enabled()) track_target(model, options, data, v);
 
   // Null-space damping, always whole: −N_Pᵀ (D q̇ + A K_N q̇).

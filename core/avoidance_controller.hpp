@@ -33,13 +33,24 @@
 // joint would pass override_fraction of its velocity limit, the joint limits override the task
 // in the joint space (the only term that moves the end effector, and only then).
 //
-// `safety` priority (Priority): below avoidance.critical_distance a pair's activation λ rises
-// smoothly (C¹) from 0 to 1 over the transition width; the λ part of its force is applied past
-// the projector and the task torque's share that pushes the link towards the obstacle is
-// removed (a unilateral 1-D priority inversion), so that avoidance takes precedence, and the
-// task is handed back as λ falls. The activation-weighted blend follows Dietrich, Wimböck,
-// Albu-Schäffer & Hirzinger, "Integration of reactive, torque-based self-collision avoidance
-// into a task hierarchy", IEEE T-RO 28(6), 2012.
+// `safety` priority (Priority): a pair's activation λ rises smoothly (C¹) from 0 to 1 over the
+// transition width below avoidance.critical_distance, measured on the distance the link would
+// keep if it braked the approach from now at the yield acceleration (ρ − ρ̇²/2a_max while
+// closing), so that a fast obstacle is answered earlier. Over its λ share the pair is a
+// unilateral acceleration task above the end-effector task: the link point accelerates away
+// along the normal at least at ρ̈_d = clamp(2ω(min(ω(ρ_c − ρ)/2, v_s) − ρ̇), 0, a_max) (a
+// critically damped return to the critical distance, separating at most at v_s, never faster
+// than a_max), by forces f ≥ 0 along the normals applied past the projector, solved for all
+// activated pairs together (a projected Gauss–Seidel on their coupled normal accelerations, as a
+// contact solver does) against the normal acceleration the rest of the command, J̇ q̇ and τ̂_ext
+// give; the task torque's share that pushes the most activated link towards its obstacle is
+// removed (a 1-D priority inversion), and the task is handed back as λ falls. The
+// activation-weighted blend of a task hierarchy follows Dietrich, Wimböck, Albu-Schäffer &
+// Hirzinger, "Integration of reactive, torque-based self-collision avoidance into a task
+// hierarchy", IEEE T-RO 28(6), 2012; the acceleration-level unilateral constraint, Mansard, Khatib
+// & Kheddar, "A unified approach to integrate unilateral constraints in the stack of tasks", IEEE
+// T-RO 25(3), 2009. Bounded in acceleration, the yield needs no field of kN near contact and its
+// torque moves at a rate the limits allow.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -108,6 +119,13 @@ struct PriorityOptions {
   Priority priority = Priority::kStrict;
   double critical_distance = 0.04;  ///< m, activation starts below this clearance
   double transition = 0.02;         ///< m, activation reaches 1 this much below it
+  /// m/s², a_max: the largest acceleration away from the obstacle the yield commands at the
+  /// link point; also the braking the activation plans with.
+  double yield_acceleration = 4.0;
+  /// 1/s, ω: bandwidth of the yield's critically damped return to the critical distance.
+  double yield_bandwidth = 30.0;
+  /// m/s, v_s: the fastest the yield separates a link from its obstacle.
+  double yield_speed = 0.05;
 };
 
 struct ControllerOptions {
@@ -170,6 +188,12 @@ struct LinkAvoidance {
   /// rad: angle between F_obs and the span of the controllable directions (0: they agree).
   double angle = 0.0;
   double activation = 0.0;  ///< λ of `safety` priority (0: the task keeps precedence)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, from obstacle to link
+  /// ρ̇, m/s: the pair's distance rate (the distance's change since the last tick, filtered;
+  /// the link's own speed along the normal for a pair seen first or without a period).
+  double distance_rate = 0.0;
+  /// m/s²: the normal acceleration the yield adds at the point (safety priority; 0: none).
+  double yield_acceleration = 0.0;
 };
 
 /// Per-run state and scratch of the controller (sized once from the model).
@@ -198,8 +222,9 @@ struct ControllerData {
   /// Numerical warnings, counted over the run (MuJoCo-style), not printed per tick.
   long skipped_pairs = 0;     ///< proximities with a non-finite distance, point or normal: ignored
   long non_finite_ticks = 0;  ///< ticks whose torque had a NaN or Inf entry (set to 0 there)
-  std::vector<LinkAvoidance> active;  ///< pairs within ρ_0 (capacity reserved)
-  NullSpaceProjector projector;       ///< the last tick's projector
+  std::vector<LinkAvoidance> active;           ///< pairs within ρ_0 (capacity reserved)
+  std::vector<LinkAvoidance> active_previous;  ///< the last tick's `active` (for ρ̇)
+  NullSpaceProjector projector;                ///< the last tick's projector
   /// The tracking task: the caller sets tracking.origin (hold_tracking_origin) and, before each
   /// tick, tracking.target_offset; the tick fills the rest.
   TrackingState tracking;
@@ -218,7 +243,8 @@ struct ControllerData {
   bool has_previous = false;      ///< v_previous holds a tick
   // Scratch.
   Eigen::MatrixXd j_p, j_s;
-  Eigen::RowVectorXd j_n;  ///< nᵀ J_S of the critical pair (safety priority)
+  Eigen::RowVectorXd j_n;         ///< nᵀ J_S of a pair (safety priority)
+  Eigen::RowVectorXd j_critical;  ///< nᵀ J_S of the pair with the largest λ
   Eigen::VectorXd tau_task, tau_damping, tau_direct, tau_base, tau_step, accel_base, accel_step;
   Eigen::VectorXd tau_brake;  ///< the null-space braking torque of the last tick (saturation)
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²

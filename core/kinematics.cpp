@@ -91,11 +91,11 @@ void link_jacobian(const Model& model, const Data& data, int link,
   }
 }
 
-Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
-                                const Eigen::Ref<const Eigen::VectorXd>& v) {
-  assert(v.size() == model.nq());
-  // Spatial velocities and q̈ = 0 accelerations at the world origin: v_i = v_λ(i) + S_i q̇_i,
-  // a_i = a_λ(i) + (v_i ×ₘ S_i) q̇_i (Featherstone, RBDA §5.3, with Ṡ_i = v_i ×ₘ S_i).
+namespace {
+
+// Spatial velocities and q̈ = 0 accelerations at the world origin: v_i = v_λ(i) + S_i q̇_i,
+// a_i = a_λ(i) + (v_i ×ₘ S_i) q̇_i (Featherstone, RBDA §5.3, with Ṡ_i = v_i ×ₘ S_i).
+void bias_forward_pass(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
   for (int i = 0; i < model.nq(); ++i) {
     const int parent = model.joints[i].parent;
     const Vector6d& s = data.motion_subspace[i];
@@ -104,18 +104,39 @@ Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
     data.acceleration[i] = cross_motion(data.velocity[i], s) * v[i];
     if (parent >= 0) data.acceleration[i] += data.acceleration[parent];
   }
-  const int joint = model.links[link].joint;
-  if (joint < 0) return Vector6d::Zero();
-  // From spatial to classical at the link origin p: a_p = a_O + α × p + ω × (v_O + ω × p).
-  const Eigen::Vector3d p = link_pose(model, data, link).translation();
+}
+
+// From spatial to classical at a world point p of joint `joint`'s body:
+// a_p = a_O + α × p + ω × (v_O + ω × p).
+Eigen::Vector3d classical_acceleration(const Data& data, int joint, const Eigen::Vector3d& p) {
   const Vector6d& vel = data.velocity[joint];
   const Vector6d& acc = data.acceleration[joint];
   const Eigen::Vector3d omega = vel.tail<3>();
+  return acc.head<3>() + acc.tail<3>().cross(p) + omega.cross(vel.head<3>() + omega.cross(p));
+}
+
+}  // namespace
+
+Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
+                                const Eigen::Ref<const Eigen::VectorXd>& v) {
+  assert(v.size() == model.nq());
+  bias_forward_pass(model, data, v);
+  const int joint = model.links[link].joint;
+  if (joint < 0) return Vector6d::Zero();
   Vector6d out;
-  out.head<3>() =
-      acc.head<3>() + acc.tail<3>().cross(p) + omega.cross(vel.head<3>() + omega.cross(p));
-  out.tail<3>() = acc.tail<3>();
+  out.head<3>() = classical_acceleration(data, joint, link_pose(model, data, link).translation());
+  out.tail<3>() = data.acceleration[joint].tail<3>();
   return out;
+}
+
+Eigen::Vector3d world_point_bias_acceleration(const Model& model, Data& data, int link,
+                                              const Eigen::Vector3d& point_in_world,
+                                              const Eigen::Ref<const Eigen::VectorXd>& v) {
+  assert(v.size() == model.nq());
+  bias_forward_pass(model, data, v);
+  const int joint = model.links[link].joint;
+  if (joint < 0) return Eigen::Vector3d::Zero();
+  return classical_acceleration(data, joint, point_in_world);
 }
 
 }  // namespace nsq::core

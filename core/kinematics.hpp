@@ -40,4 +40,11 @@ void world_point_jacobian(const Model& model, const Data& data, int link,
 Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
                                 const Eigen::Ref<const Eigen::VectorXd>& v);
 
+/// J̇ q̇ of world_point_jacobian: the classical acceleration (world frame) at q̈ = 0 of the point
+/// `point_in_world` moving with the body of `link`, so that its acceleration is J q̈ + J̇ q̇.
+/// Fills data.velocity and data.acceleration as link_bias_acceleration does.
+Eigen::Vector3d world_point_bias_acceleration(const Model& model, Data& data, int link,
+                                              const Eigen::Vector3d& point_in_world,
+                                              const Eigen::Ref<const Eigen::VectorXd>& v);
+
 }  // namespace nsq::core

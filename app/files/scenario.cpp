@@ -439,8 +439,8 @@ std::vector<int> read_avoidance_links(MapReader& r, const core::Model& model,
   return indices;
 }
 
-// avoidance: modes, gain, rho_min, rho0, sign_band, links. The field's parameters go into
-// s.controller.
+// avoidance: modes, gain, rho_min, rho0, priority and its distances and yield, sign_band,
+// links. The field's and the priority's parameters go into s.controller.
 void read_avoidance(MapReader& top, Scenario& s) {
   MapReader r = section(top, "avoidance");
   core::RepulsiveFieldOptions& field = s.controller.field;
@@ -461,6 +461,15 @@ void read_avoidance(MapReader& top, Scenario& s) {
       "transition", std::min(priority.transition, priority.critical_distance),
       [&](double x) { return x > 0 && x <= priority.critical_distance; },
       "a width in (0, critical_distance] (m)");
+  priority.yield_acceleration = r.number(
+      "yield_acceleration", priority.yield_acceleration, [](double x) { return x > 0 && x <= 100; },
+      "an acceleration in (0, 100] (m/s^2)");
+  priority.yield_bandwidth = r.number(
+      "yield_bandwidth", priority.yield_bandwidth, [](double x) { return x > 0 && x <= 1000; },
+      "a bandwidth in (0, 1000] (1/s)");
+  priority.yield_speed = r.number(
+      "yield_speed", priority.yield_speed, [](double x) { return x > 0 && x <= 10; },
+      "a speed in (0, 10] (m/s)");
   double& band = s.controller.projection.sign_band;
   band = r.number(
       "sign_band", band, [](double x) { return x >= 0 && x <= 1; }, "a cosine in [0, 1]");

@@ -86,6 +86,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, AvoidanceMode mode)
   const size_t pairs = scene_->link_count() * std::max<size_t>(1, scenario.obstacles.size());
   proximities_.reserve(pairs);
   control_.active.reserve(std::max(control_.active.capacity(), pairs));
+  control_.active_previous.reserve(control_.active.capacity());
   for (int link : scenario.avoidance.links)
     field_acts_on_[link] = true;
   restart();

@@ -189,6 +189,26 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
   }
 }
 
+// A sphere at 20 cm/s into the elbow from the front: strict priority lets it touch; under safety
+// priority the yield (an acceleration task on the elbow above the end-effector task, planned with
+// the closing speed) keeps it clear within the limits in both modes, by more than a centimetre;
+// with almost no yield acceleration (0.05 m/s²) the sphere touches.
+TEST(Priority, TheYieldAccelerationKeepsAFastObstacleClear) {
+  Scenario scenario = held("fast_front");
+  EXPECT_GT(run(scenario).contact_steps, 0);
+  scenario.controller.priority.priority = core::Priority::kSafety;
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary safety = run(scenario, mode);
+    EXPECT_EQ(safety.contact_steps, 0) << core::mode_name(mode);
+    EXPECT_GT(safety.min_clearance_m, 0.01) << core::mode_name(mode);
+    EXPECT_FALSE(safety.reflex.has_value());
+    EXPECT_LE(*safety.max_joint_speed_ratio, 1.0);
+    EXPECT_LE(*safety.max_torque_rate_ratio, 1.0);
+  }
+  scenario.controller.priority.yield_acceleration = 0.05;
+  EXPECT_GT(run(scenario).contact_steps, 0);
+}
+
 // A payload the controller does not know, and a controller whose masses are off: with the
 // null space damped the arm still holds within the limits; the unknown payload sags the end
 // effector (no integral action) by more than the exact model does.

@@ -256,5 +256,107 @@ TEST_F(HeldTask, SafetyActivationIsSmoothAndRemovesTheTaskPush) {
   EXPECT_EQ(data.active.at(0).activation, 0.0);
 }
 
+// The normal acceleration of a pair's link point under τ at rest (q̇ = 0): n · J A⁻¹ (τ − g).
+double normal_acceleration(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& tau,
+                           const LinkProximity& pair) {
+  Data d(model);
+  forward_kinematics(model, d, q);
+  const Eigen::VectorXd accel = compute_mass_matrix(model, d).llt().solve(
+      tau - compute_gravity(model, d, Eigen::Vector3d(0, 0, -9.81)));
+  Eigen::MatrixXd j(3, model.nq());
+  world_point_jacobian(model, d, pair.link, pair.p_link, j);
+  return pair.normal.dot(j * accel);
+}
+
+// Safety priority, fully activated pairs at rest: the yield holds every pair's normal
+// acceleration at least at ρ̈_d = 2ω·min(ω(ρ_c − ρ)/2, v_s) (3 m/s² here), exactly where it
+// pushes (f > 0) and above where another pair's push already does (complementarity), solved
+// for the pairs together; the joint limits are off so that nothing scales the command.
+TEST_F(HeldTask, SafetyYieldHoldsEveryActivatedPairsNormalAcceleration) {
+  options.priority.priority = Priority::kSafety;
+  options.limits = JointLimitOptions{};
+  const Eigen::VectorXd q = test::panda_ready();
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(7);
+  const double desired = 2.0 * options.priority.yield_bandwidth * options.priority.yield_speed;
+  ASSERT_LT(desired, options.priority.yield_acceleration);
+  int pushing = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    hold_current_pose(model, ee, data, q);
+    LinkProximity a = random_pair(q), b = random_pair(q);
+    b.link = model.link_index("panda_link6");
+    b.obstacle = 1;
+    a.distance = 0.012;
+    b.distance = 0.015;
+    Data d(model);
+    forward_kinematics(model, d, q);
+    b.p_link = link_pose(model, d, b.link) * Eigen::Vector3d(0.03 * unit(rng), 0.03 * unit(rng), 0);
+    compute_control(model, ee, options, data, q, rest, {a, b});
+    ASSERT_EQ(data.active.size(), 2u);
+    ASSERT_EQ(data.limit_scale, 1.0);
+    for (int i = 0; i < 2; ++i) {
+      const LinkProximity& pair = i == 0 ? a : b;
+      const LinkAvoidance& out = data.active[i];
+      EXPECT_EQ(out.activation, 1.0);
+      const double accel = normal_acceleration(model, q, data.tau, pair);
+      EXPECT_NEAR(out.yield_acceleration, accel, 1e-6);
+      EXPECT_GE(accel, desired - 1e-6) << "trial " << trial << " pair " << i;
+    }
+    // Where the yield pushes, it pushes no more than it must: some pair sits at ρ̈_d.
+    const double least = std::min(normal_acceleration(model, q, data.tau, a),
+                                  normal_acceleration(model, q, data.tau, b));
+    if (data.tau_direct.norm() > 0) {
+      ++pushing;
+      EXPECT_NEAR(least, desired, 1e-6) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(pushing, 25);
+}
+
+// The yield is an acceleration, bounded by a_max however close the obstacle, where Khatib's
+// field grows to kN: at a millimetre the link point accelerates away at a_max, no more.
+TEST_F(HeldTask, SafetyYieldAccelerationIsBoundedNearContact) {
+  options.priority.priority = Priority::kSafety;
+  options.priority.yield_speed = 1.0;  // the return's speed cap out of the way: ω²(ρ_c − ρ) > a_max
+  options.limits = JointLimitOptions{};
+  const Eigen::VectorXd q = test::panda_ready();
+  for (double rho : {0.015, 0.005, 0.001}) {
+    hold_current_pose(model, ee, data, q);
+    LinkProximity pair = random_pair(q);
+    pair.distance = rho;
+    compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {pair});
+    const LinkAvoidance& out = data.active.at(0);
+    EXPECT_NEAR(normal_acceleration(model, q, data.tau, pair), options.priority.yield_acceleration,
+                1e-6)
+        << rho;
+    if (rho == 0.001) EXPECT_GT(out.raw_force.norm(), 1000.0);
+  }
+}
+
+// The activation plans with the closing speed: an obstacle closing at 0.2 m/s activates the
+// pair 5 mm earlier (ρ̇²/2a_max at 4 m/s²) than a still one at the same distance, and the
+// distance rate is the change of the distance from tick to tick.
+TEST_F(HeldTask, SafetyActivationStartsEarlierForAClosingObstacle) {
+  options.priority.priority = Priority::kSafety;
+  const Eigen::VectorXd q = test::panda_ready();
+  hold_current_pose(model, ee, data, q);
+  reset_torque_history(model, options, data);
+  LinkProximity pair = random_pair(q);
+  const double dt = 1e-3, speed = 0.2;
+  for (pair.distance = 0.06; pair.distance > 0.042; pair.distance -= speed * dt)
+    compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {pair}, dt);
+  const LinkAvoidance closing = data.active.at(0);
+  EXPECT_NEAR(closing.distance_rate, -speed, 1e-3);
+  const double stopping = speed * speed / (2.0 * options.priority.yield_acceleration);
+  const double x = (options.priority.critical_distance - (closing.distance - stopping)) /
+                   options.priority.transition;
+  EXPECT_NEAR(closing.activation, x * x * (3.0 - 2.0 * x), 0.01);
+  // The same distance, the obstacle still (a first tick: the link's own speed, 0).
+  reset_torque_history(model, options, data);
+  pair.distance = closing.distance;
+  compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {pair}, dt);
+  EXPECT_EQ(data.active.at(0).activation, 0.0);
+  EXPECT_GT(closing.activation, 0.05);
+}
+
 }  // namespace
 }  // namespace nsq::core
