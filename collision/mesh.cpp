@@ -1,18 +1,16 @@
 #include "collision/mesh.hpp"
 
+#include "collision/assimp_reader.hpp"
 #include "collision/cache_file.hpp"
 #include "collision/convex_hull.hpp"
 #include "collision/mesh_file.hpp"
 #include "collision/mesh_preparation.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <assimp/version.h>
-
+#include <dlfcn.h>
+#include <unistd.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -28,71 +26,7 @@
 namespace nsq::collision {
 namespace {
 
-// An internal check of assimp's that a file broke (ai_assert).
-class AssimpAssertion : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-}  // namespace
-}  // namespace nsq::collision
-
-// Debian's assimp 5.2 is built with its internal checks on (ASSIMP_BUILD_DEBUG), and the
-// library's handler for a failed one aborts the process: a malformed PLY face list trips one in
-// the triangulation step (found by tests/fuzz/fuzz_mesh: tests/data/mesh/bad/
-// ply_face_list_assert.ply). This definition takes the library's place (the program's own
-// symbol is the one the dynamic linker binds) and throws instead, so that load_mesh refuses
-// the file like any other it cannot read.
-namespace Assimp {
-void aiAssertViolation(const char* expression, const char* file, int line);
-void aiAssertViolation(const char* expression, const char* file, int line) {
-  throw nsq::collision::AssimpAssertion(std::string("assimp's check '") + expression +
-                                        "' failed (" + file + ":" + std::to_string(line) + ")");
-}
-}  // namespace Assimp
-
-namespace nsq::collision {
-namespace {
-
 namespace fs = std::filesystem;
-
-// Collects the meshes of the node tree; vertices are transformed by the node's world matrix.
-void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-             const Eigen::Vector3d& scale, TriangleMesh& out, int& non_triangles, int& bad_indices,
-             int depth = 0) {
-  constexpr int kMaxNodeDepth = 256;  // a scene graph this deep is not a collision mesh
-  if (depth > kMaxNodeDepth) {
-    throw MeshError(std::string("its scene graph is nested deeper than ") +
-                    std::to_string(kMaxNodeDepth) + " levels");
-  }
-  const aiMatrix4x4 world = parent * node.mTransformation;
-  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
-    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
-    const int offset = static_cast<int>(out.vertices.size());
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D p = world * mesh.mVertices[v];
-      out.vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
-    }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) {
-        ++non_triangles;
-        continue;
-      }
-      if (face.mIndices[0] >= mesh.mNumVertices || face.mIndices[1] >= mesh.mNumVertices ||
-          face.mIndices[2] >= mesh.mNumVertices) {
-        ++bad_indices;
-        continue;
-      }
-      out.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
-                                 offset + static_cast<int>(face.mIndices[1]),
-                                 offset + static_cast<int>(face.mIndices[2]));
-    }
-  }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) {
-    collect(scene, *node.mChildren[c], world, scale, out, non_triangles, bad_indices, depth + 1);
-  }
-}
 
 // Joins vertices at exactly the same position. assimp joins only vertices that agree in every
 // attribute, so a file with per-face normals (every STL, many OBJ exports) comes out as a
@@ -271,9 +205,7 @@ static fs::path read_cache_file(const fs::path& path) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   cache_file::Fnv content;
   content.add(bytes.data(), bytes.size());
-  const std::string kind = "read v1 assimp " + std::to_string(aiGetVersionMajor()) + "." +
-                           std::to_string(aiGetVersionMinor()) + "." +
-                           std::to_string(aiGetVersionRevision()) + " " + extension;
+  const std::string kind = std::string("read v1 assimp ") + NSQ_ASSIMP_VERSION + " " + extension;
   cache_file::Fnv settings;
   settings.add(kind.data(), kind.size());
   return folder /
@@ -336,43 +268,74 @@ static void check_before_reading(const fs::path& path, const MeshLoadOptions& op
     throw MeshError(too_many_triangles(declared, options));
 }
 
+// The reader module (collision/assimp_reader.hpp), opened once: beside the program or library
+// this code is in (an installed Python module has it beside itself), else where the build put
+// it. Throws MeshError when it is nowhere.
+static assimp_reader::ReadFunction reader() {
+#ifdef NSQ_ASSIMP_READER_LINKED
+  return &nsq_assimp_read;
+#else
+  static const std::pair<assimp_reader::ReadFunction, std::string> loaded = [] {
+    constexpr const char* kName = "libnsq_assimp_reader.so";
+    std::vector<fs::path> candidates;
+    Dl_info info;
+    if (dladdr(reinterpret_cast<void*>(&read_unscaled_mesh), &info) != 0 &&
+        info.dli_fname != nullptr && std::string(info.dli_fname).find('/') != std::string::npos)
+      candidates.push_back(fs::path(info.dli_fname).parent_path() / kName);
+    std::error_code error;
+    const fs::path program = fs::read_symlink("/proc/self/exe", error);
+    if (!error) candidates.push_back(program.parent_path() / kName);
+    candidates.emplace_back(NSQ_ASSIMP_READER_BUILD_PATH);
+    std::string tried;
+    for (const fs::path& candidate : candidates) {
+      if (!fs::exists(candidate, error)) {
+        tried += " " + candidate.string();
+        continue;
+      }
+      void* module = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+      void* entry = module != nullptr ? dlsym(module, assimp_reader::kEntryPoint) : nullptr;
+      if (entry != nullptr)
+        return std::make_pair(reinterpret_cast<assimp_reader::ReadFunction>(entry), std::string());
+      const char* why = dlerror();
+      return std::make_pair(assimp_reader::ReadFunction{nullptr},
+                            "the mesh reader " + candidate.string() +
+                                " cannot be opened: " + (why != nullptr ? why : "no entry point"));
+    }
+    return std::make_pair(
+        assimp_reader::ReadFunction{nullptr},
+        std::string("the mesh reader ") + kName + " is not installed (looked for" + tried + ")");
+  }();
+  if (loaded.first == nullptr) throw MeshError(loaded.second);
+  return loaded.first;
+#endif
+}
+
 // The file's triangles through assimp, with points and lines dropped (counted) and the checks
 // that need no options. Throws MeshError naming the file.
 static TriangleMesh assimp_read(const std::string& source) {
   const auto fail = [&](const std::string& what) { return MeshError(source + ": " + what); };
-  Assimp::Importer importer;
-  // Points and lines are kept apart (SortByPType) so that they can be reported.
-  const aiScene* scene = nullptr;
+  assimp_reader::ReadResult read;
   try {
-    scene = importer.ReadFile(source, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                          aiProcess_SortByPType | aiProcess_ValidateDataStructure);
-  } catch (const AssimpAssertion& e) {
-    throw fail(std::string("cannot be read as a mesh: ") + e.what());
-  }
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    throw fail(std::string("cannot be read as a mesh: ") + importer.GetErrorString());
-  }
-
-  TriangleMesh mesh;
-  mesh.source = source;
-  int non_triangles = 0, bad_indices = 0;
-  try {
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), Eigen::Vector3d::Ones(), mesh, non_triangles,
-            bad_indices);
+    reader()(source.c_str(), read);
   } catch (const MeshError& e) {
     throw fail(e.what());
   }
-  if (bad_indices > 0) {
-    throw fail(std::to_string(bad_indices) + " faces name vertices that do not exist");
+  if (!read.error.empty()) throw fail(read.error);
+  if (read.bad_indices > 0) {
+    throw fail(std::to_string(read.bad_indices) + " faces name vertices that do not exist");
   }
-  if (mesh.triangles.empty()) {
-    throw fail(non_triangles > 0 ? "the file holds no triangles, only " +
-                                       std::to_string(non_triangles) + " points or lines"
-                                 : std::string("the file holds no triangles"));
+  if (read.triangles.empty()) {
+    throw fail(read.non_triangles > 0 ? "the file holds no triangles, only " +
+                                            std::to_string(read.non_triangles) + " points or lines"
+                                      : std::string("the file holds no triangles"));
   }
-  if (non_triangles > 0) {
+  TriangleMesh mesh;
+  mesh.source = source;
+  mesh.vertices = std::move(read.vertices);
+  mesh.triangles = std::move(read.triangles);
+  if (read.non_triangles > 0) {
     // Points and lines bound no solid: drop them and the vertices only they used.
-    mesh.dropped_non_triangles = non_triangles;
+    mesh.dropped_non_triangles = read.non_triangles;
     drop_unused_vertices(mesh);
   }
   return mesh;

@@ -47,6 +47,11 @@ if(NSQ_BUILD_TESTS)
            COMMAND ${NSQ_SYSTEM_PYTHON}
                    ${PROJECT_SOURCE_DIR}/tests/data/panda_hand/generate_hand_files.py --check)
   set_tests_properties(data.panda_hand_regenerate_byte_for_byte PROPERTIES LABELS unit)
+  # Issue 18: assimp is loaded only for a mesh no disk cache holds.
+  add_test(NAME app.assimp_loaded_only_for_uncached_meshes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/lazy_assimp.sh $<TARGET_FILE:nsq>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(app.assimp_loaded_only_for_uncached_meshes PROPERTIES LABELS unit)
 endif()
 
 if(NSQ_BUILD_BENCHMARKS)

@@ -34,4 +34,6 @@ execute_process(
   OUTPUT_VARIABLE NSQ_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(NSQ_PYTHON_INSTALL_DIR ${NSQ_PYTHON_SITE} CACHE PATH "Where `make python-install` puts nsq")
 install(TARGETS nsq_python LIBRARY DESTINATION ${NSQ_PYTHON_INSTALL_DIR} COMPONENT python)
+# The mesh reader module beside the module, where collision/mesh.cpp looks for it first.
+install(TARGETS nsq_assimp_reader LIBRARY DESTINATION ${NSQ_PYTHON_INSTALL_DIR} COMPONENT python)
 install(FILES nsq.pyi DESTINATION ${NSQ_PYTHON_INSTALL_DIR} COMPONENT python)

@@ -37,6 +37,11 @@ class ClosedLoop {
   /// the primary-task target re-taken at q0.
   void restart();
 
+  /// Destroys the plant (the Bullet world) once the run is over, keeping the scene, the
+  /// controller and the last tick's results: after it, only the accessors other than world()
+  /// and contacts() may be called. Lets a run tear Bullet down while its files are written.
+  void release_world() { world_.reset(); }
+
   long step() const { return step_; }  ///< ticks done since construction or restart()
   double time() const;                 ///< s, time of the next tick
   double dt() const;                   ///< s

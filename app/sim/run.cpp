@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <sstream>
 
 #include "app/report/json_util.hpp"
@@ -477,10 +478,16 @@ RunSummary run_scenario(const Scenario& scenario, AvoidanceMode mode, const RunO
   if (write) {
     throw_if_interrupted();  // an interrupted run writes nothing
     fs::create_directories(options.out_dir);
-    write_file_atomically(options.out_dir / "timeseries.csv", series.csv());
+    // Two threads: Bullet's teardown and the time series on one, the summary and the replay
+    // files on this one (together a tenth of a short run's process, about evenly split).
+    std::future<void> plant_and_series = std::async(std::launch::async, [&] {
+      loop.release_world();
+      write_file_atomically(options.out_dir / "timeseries.csv", series.csv());
+    });
     write_file_atomically(options.out_dir / "summary.json",
                           summary_json(summary, scenario).dump(2) + "\n");
     replay->write(options.out_dir);
+    plant_and_series.get();
   }
   if (options.timeseries != nullptr) *options.timeseries = series.csv();
   return summary;

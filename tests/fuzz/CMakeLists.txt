@@ -21,10 +21,23 @@ target_link_libraries(fuzz_urdf PRIVATE nsq::core)
 # which would leave fuzz_mesh at a few inputs a second. `make fuzz` fuzzes with this one, then
 # runs the inputs it found, reduced to those adding coverage, through fuzz_mesh (ASan) once each
 # (tests/fuzz/run.sh).
-set(NSQ_MESH_SOURCES mesh.cpp convex_hull.cpp convex_decomposition.cpp geometry.cpp)
-list(TRANSFORM NSQ_MESH_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/collision/)
-add_executable(fuzz_mesh_fast fuzz_mesh.cpp ${NSQ_MESH_SOURCES} ${PROJECT_SOURCE_DIR}/core/notes.cpp)
+# The sources of nsq_collision and nsq_core as those targets list them, so that a file added
+# there is compiled here too.
+get_target_property(NSQ_COLLISION_SOURCES nsq_collision SOURCES)
+get_target_property(NSQ_CORE_SOURCES nsq_core SOURCES)
+list(TRANSFORM NSQ_COLLISION_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/collision/)
+list(TRANSFORM NSQ_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/core/)
+add_executable(fuzz_mesh_fast fuzz_mesh.cpp ${NSQ_COLLISION_SOURCES} ${NSQ_CORE_SOURCES}
+                              ${PROJECT_SOURCE_DIR}/collision/assimp_reader.cpp)
+# The assimp reader linked in and called directly (an ASan-built module could not be opened
+# here), assimp's version as nsq_collision has it.
+target_compile_definitions(fuzz_mesh_fast PRIVATE NSQ_ASSIMP_READER_LINKED
+                                                  NSQ_ASSIMP_VERSION="${assimp_VERSION}")
 target_compile_options(fuzz_mesh_fast PRIVATE -fno-sanitize=address -fsanitize=fuzzer)
 target_link_options(fuzz_mesh_fast PRIVATE -fno-sanitize=address -fsanitize=fuzzer)
 target_include_directories(fuzz_mesh_fast PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fuzz_mesh_fast PRIVATE Eigen3::Eigen fcl assimp::assimp)
+target_include_directories(fuzz_mesh_fast SYSTEM PRIVATE ${NSQ_BULLET_INCLUDE_DIR}
+                                                        ${NSQ_MESHOPTIMIZER_INCLUDE_DIR})
+target_link_libraries(fuzz_mesh_fast PRIVATE Eigen3::Eigen fcl assimp::assimp ${NSQ_HACD_LIBRARY}
+                                             ${NSQ_MESHOPTIMIZER_LIBRARY} urdfdom::urdfdom_model
+                                             console_bridge::console_bridge)
