@@ -1,6 +1,7 @@
 #include "app/sim/closed_loop.hpp"
 
 #include <algorithm>
+#include <future>
 #include <limits>
 
 #include "collision/convex_hull.hpp"
@@ -35,27 +36,38 @@ WorldOptions world_options(const Scenario& scenario) {
   return options;
 }
 
-// The world with the scenario's obstacles, and the same meshes as FCL shapes.
-std::unique_ptr<World> make_world(const Scenario& scenario, std::vector<collision::Shape>& shapes) {
+// The world with the scenario's obstacles (their effective meshes, in order).
+std::unique_ptr<World> make_world(const Scenario& scenario,
+                                  const std::vector<collision::TriangleMesh>& meshes) {
   auto world = std::make_unique<World>(scenario.model, world_options(scenario));
-  for (const ObstacleSpec& obstacle : scenario.obstacles) {
-    collision::TriangleMesh mesh = effective_mesh(obstacle);
+  for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
+    const ObstacleSpec& obstacle = scenario.obstacles[o];
     // Bullet gets the mesh the FCL parts were made from (simplified when it is large); the
-    // preparation is made once per process and reused by the Scene below.
-    const auto prepared = collision::prepare_mesh(mesh);
+    // preparation is made once per process and reused by the Scene.
+    const auto prepared = collision::prepare_mesh(meshes[o]);
     world->add_obstacle(prepared->mesh, obstacle_pose(obstacle, 0.0),
                         prepared->kind == collision::PreparedMesh::Kind::kConvex,
                         obstacle.motion.kind != MotionKind::kStatic);
-    shapes.push_back(collision::Shape::from_mesh(std::move(mesh)));
   }
   return world;
 }
 
+// Bullet's world and FCL's scene of the same meshes. The two are independent (they share only
+// the process-wide mesh caches, which are thread-safe), so the world is built on a second thread
+// while the scene is built here: each is about half of a run's set-up.
 std::unique_ptr<collision::Scene> make_scene(const Scenario& scenario,
                                              std::unique_ptr<World>& world) {
+  std::vector<collision::TriangleMesh> meshes;
+  for (const ObstacleSpec& obstacle : scenario.obstacles)
+    meshes.push_back(effective_mesh(obstacle));
+  std::future<std::unique_ptr<World>> plant =
+      std::async(std::launch::async, [&] { return make_world(scenario, meshes); });
   std::vector<collision::Shape> shapes;
-  world = make_world(scenario, shapes);
-  return std::make_unique<collision::Scene>(scenario.model, shapes);
+  for (const collision::TriangleMesh& mesh : meshes)
+    shapes.push_back(collision::Shape::from_mesh(mesh));
+  auto scene = std::make_unique<collision::Scene>(scenario.model, shapes);
+  world = plant.get();
+  return scene;
 }
 
 }  // namespace
