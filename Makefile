@@ -100,8 +100,7 @@ FUZZ_TARGETS ?= scenario_text sweep mesh urdf
 fuzz: deps
 	CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNSQ_FUZZ=ON \
 	  -DNSQ_BUILD_TESTS=OFF $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS)) \
-	  $(if $(filter mesh,$(FUZZ_TARGETS)),fuzz_mesh_fast)
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 	tests/fuzz/run.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # Google Benchmark suite (tests/bench), Release, five repetitions of each benchmark (their

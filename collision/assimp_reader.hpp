@@ -4,8 +4,7 @@
 // do not hold, so that a process whose meshes all come from the caches never loads assimp:
 // loading and relocating it is about 9 ms of every process's start on this project's machine,
 // measured with `perf stat -e task-clock` on an empty program linked with and without it (README
-// "Performance"). With NSQ_ASSIMP_READER_LINKED defined (fuzz_mesh_fast) the module's source is
-// compiled into the program instead and called directly.
+// "Performance").
 
 #include <Eigen/Core>
 #include <string>
@@ -29,7 +28,3 @@ using ReadFunction = void (*)(const char* source, ReadResult& out);
 inline constexpr const char* kEntryPoint = "nsq_assimp_read";
 
 }  // namespace nsq::collision::assimp_reader
-
-#ifdef NSQ_ASSIMP_READER_LINKED
-extern "C" void nsq_assimp_read(const char* source, nsq::collision::assimp_reader::ReadResult& out);
-#endif

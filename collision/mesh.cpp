@@ -272,9 +272,6 @@ static void check_before_reading(const fs::path& path, const MeshLoadOptions& op
 // this code is in (an installed Python module has it beside itself), else where the build put
 // it. Throws MeshError when it is nowhere.
 static assimp_reader::ReadFunction reader() {
-#ifdef NSQ_ASSIMP_READER_LINKED
-  return &nsq_assimp_read;
-#else
   static const std::pair<assimp_reader::ReadFunction, std::string> loaded = [] {
     constexpr const char* kName = "libnsq_assimp_reader.so";
     std::vector<fs::path> candidates;
@@ -307,7 +304,6 @@ static assimp_reader::ReadFunction reader() {
   }();
   if (loaded.first == nullptr) throw MeshError(loaded.second);
   return loaded.first;
-#endif
 }
 
 // The file's triangles through assimp, with points and lines dropped (counted) and the checks

@@ -12,12 +12,68 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <string>
 
 #include "collision/geometry.hpp"
 #include "collision/mesh.hpp"
+
+// assimp 5.2's OBJ reader allocates and fills a 16 MiB stream buffer for every file. Under ASan
+// each such allocation is fresh memory (mapped, faulted in, unmapped), three quarters of an OBJ
+// input's time (perf). The program's operator new and delete (which replace ASan's for every
+// library, assimp's included) therefore keep the last freed block of 8 MiB or more and hand it
+// out again for a request of exactly its size: only that block is exempt from ASan's
+// use-after-free check; every other allocation, and every overflow of this one, is checked as
+// before. Both still go through malloc and free, so ASan sees matching calls.
+namespace {
+
+constexpr std::size_t kRecycledBytes = std::size_t{8} << 20;
+void* g_spare = nullptr;  // a freed big block, kept
+std::size_t g_spare_size = 0;
+
+void* allocate(std::size_t size) {
+  if (size >= kRecycledBytes && size == g_spare_size && g_spare != nullptr) {
+    void* block = g_spare;
+    g_spare = nullptr;
+    return block;
+  }
+  return std::malloc(size == 0 ? 1 : size);
+}
+
+void release(void* block, std::size_t size) {
+  if (block == nullptr) return;
+  if (size >= kRecycledBytes) {
+    std::free(g_spare);
+    g_spare = block;
+    g_spare_size = size;
+    return;
+  }
+  std::free(block);
+}
+
+}  // namespace
+
+void* operator new(std::size_t size) {
+  void* block = allocate(size);
+  if (block == nullptr) throw std::bad_alloc();
+  return block;
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return allocate(size);
+}
+void operator delete(void* block, std::size_t size) noexcept {
+  release(block, size);
+}
+// Unsized deletes cannot tell a big block's size: those blocks are freed (none is then kept).
+void operator delete(void* block) noexcept {
+  std::free(block);
+}
+void operator delete(void* block, const std::nothrow_t&) noexcept {
+  std::free(block);
+}
 
 namespace {
 

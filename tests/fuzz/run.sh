@@ -3,9 +3,7 @@
 #   tests/fuzz/run.sh BUILD_DIR SECONDS TARGET...
 # Each target starts from its committed seeds (tests/fuzz/corpus/TARGET/) and the corpus it grew
 # before (BUILD_DIR/corpus/TARGET/), with its dictionary, for SECONDS; anything found is written
-# to BUILD_DIR/findings/ and makes the script fail. mesh is fuzzed by fuzz_mesh_fast (no ASan:
-# see tests/fuzz/CMakeLists.txt); the inputs it found this time, reduced to those that add
-# coverage, then run once each through fuzz_mesh, under ASan.
+# to BUILD_DIR/findings/ and makes the script fail.
 set -eu
 build=$1
 seconds=$2
@@ -33,21 +31,17 @@ for target in "$@"; do
   mkdir -p "$corpus" "$fresh"
   cp "$root/tests/fuzz/corpus/$target/"* "$corpus/"
   binary=$fuzz/fuzz_$target
-  [ "$target" = mesh ] && binary=$fuzz/fuzz_mesh_fast
+  # assimp's PLY reader leaks on many mutated files (suppressed in tests/lsan.supp: nsq never
+  # holds that memory), and libFuzzer's check after each input that frees less than it
+  # allocates then scans the whole heap, two thirds of fuzz_mesh's time; for that target the
+  # leak check is LSan's at exit instead (the same suppressions), which fails the run on any
+  # other leak.
+  leaks=1
+  [ "$target" = mesh ] && leaks=0
   echo "== $(basename "$binary") for $seconds s"
   "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
-    -print_final_stats=1 -dict="$root/tests/fuzz/$dict.dict" \
+    -detect_leaks="$leaks" -print_final_stats=1 -dict="$root/tests/fuzz/$dict.dict" \
     -artifact_prefix="$build/findings/$target-" "$fresh" "$corpus"
-  if [ "$target" = mesh ]; then
-    reduced=$build/corpus/mesh.reduced
-    rm -rf "$reduced"
-    mkdir -p "$reduced"
-    "$fuzz/fuzz_mesh_fast" -merge=1 -max_len=65536 "$reduced" "$fresh" 2>/dev/null
-    echo "== fuzz_mesh (ASan) on the $(ls "$reduced" | wc -l) new inputs that add coverage"
-    "$fuzz/fuzz_mesh" -runs=0 -timeout=30 -rss_limit_mb=4096 -max_len=65536 \
-      -artifact_prefix="$build/findings/mesh-asan-" "$reduced"
-    rm -rf "$reduced"
-  fi
   find "$fresh" -type f -exec mv {} "$corpus/" \;
   rm -rf "$fresh"
 done
