@@ -287,10 +287,10 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
     const ProjectedForce projected = projected_force(quality, out.raw_force, options.projection);
     out.angle = std::acos(std::clamp(projected.alignment, 0.0, 1.0));
     out.applied_force = mode_force(options.mode, out.raw_force, projected.force.head<3>());
-    Eigen::Vector3d point_velocity;
-    point_velocity.noalias() = data.j_s * v;
-    out.distance_rate = distance_rate(data, p, dt, p.normal.dot(point_velocity));
     if (options.priority.priority == Priority::kSafety) {
+      Eigen::Vector3d point_velocity;
+      point_velocity.noalias() = data.j_s * v;
+      out.distance_rate = distance_rate(data, p, dt, p.normal.dot(point_velocity));
       data.j_n.noalias() = p.normal.transpose() * data.j_s;
       out.activation = activation(options.priority, p.distance, out.distance_rate,
                                   options.priority.yield_acceleration);

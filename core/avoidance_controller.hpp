@@ -190,7 +190,8 @@ struct LinkAvoidance {
   double activation = 0.0;  ///< λ of `safety` priority (0: the task keeps precedence)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, from obstacle to link
   /// ρ̇, m/s: the pair's distance rate (the distance's change since the last tick, filtered;
-  /// the link's own speed along the normal for a pair seen first or without a period).
+  /// the link's own speed along the normal for a pair seen first or without a period). Safety
+  /// priority only (0 under strict, which does not need it).
   double distance_rate = 0.0;
   /// m/s²: the normal acceleration the yield adds at the point (safety priority; 0: none).
   double yield_acceleration = 0.0;
