@@ -7,7 +7,6 @@
 #include "collision/mesh_preparation.hpp"
 
 #include <dlfcn.h>
-#include <unistd.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>

@@ -196,10 +196,10 @@ namespace {
 
 // λ of `safety` priority at distance ρ closing at ρ̇: a C¹ smoothstep from 0 at the critical
 // distance to 1 a transition below it, of the distance the link keeps if it brakes the approach
-// from now at `braking` (ρ − ρ̇²/2b when ρ̇ < 0); always 0 under `strict`.
-double activation(const PriorityOptions& priority, double distance, double rate, double braking) {
+// from now at the yield acceleration (ρ − ρ̇²/2a_max when ρ̇ < 0); always 0 under `strict`.
+double activation(const PriorityOptions& priority, double distance, double rate) {
   if (priority.priority != Priority::kSafety) return 0.0;
-  const double stopping = rate < 0.0 ? rate * rate / (2.0 * braking) : 0.0;
+  const double stopping = rate < 0.0 ? rate * rate / (2.0 * priority.yield_acceleration) : 0.0;
   const double x = (priority.critical_distance - (distance - stopping)) / priority.transition;
   if (!(x > 0.0)) return 0.0;
   if (x >= 1.0) return 1.0;
@@ -292,8 +292,7 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
       point_velocity.noalias() = data.j_s * v;
       out.distance_rate = distance_rate(data, p, dt, p.normal.dot(point_velocity));
       data.j_n.noalias() = p.normal.transpose() * data.j_s;
-      out.activation = activation(options.priority, p.distance, out.distance_rate,
-                                  options.priority.yield_acceleration);
+      out.activation = activation(options.priority, p.distance, out.distance_rate);
     }
     data.tau_secondary.noalias() +=
         (1.0 - out.activation) * (data.j_s.transpose() * out.applied_force);
@@ -328,11 +327,10 @@ void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
 // = Σ J_n,iᵀ f_i. The f_i are solved together (projected Gauss–Seidel on ρ̈ = ρ̈_rest + G f, G = J_n
 // A⁻¹ J_nᵀ, as a contact solver does), so that one link's yield does not push another into its
 // obstacle; ρ̈_rest = J_n A⁻¹ (τ_task − h − g + τ̂_ext) + n·J̇ q̇ is the normal acceleration without
-// them. At most kMaxDof pairs (those first in data.active) take part. Fills data.tau_direct and
-// each pair's yield_acceleration.
+// them. At most kMaxDof pairs (those first in data.active) take part. Adds to data.tau_direct
+// (zeroed by the caller) and fills each pair's yield_acceleration.
 void yield_avoidance(const Model& model, const ControllerOptions& options, ControllerData& data,
                      const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g) {
-  data.tau_direct.setZero();
   const PriorityOptions& priority = options.priority;
   const double omega = priority.yield_bandwidth;
   const double relax = 2.0 * priority.yield_acceleration;
@@ -341,6 +339,7 @@ void yield_avoidance(const Model& model, const ControllerOptions& options, Contr
   JointVector target(kMaxDof), force(kMaxDof);
   std::array<LinkAvoidance*, kMaxDof> pairs{};
   data.tau_base = data.tau_task - h_plus_g + data.tau_external;  // scratch: the rest's torque
+  bias_accelerations(model, data.dynamics, v);  // one pass for every pair's J̇ q̇
   int m = 0;
   for (LinkAvoidance& pair : data.active) {
     if (!(pair.activation > 0.0) || m == kMaxDof) continue;
@@ -351,8 +350,8 @@ void yield_avoidance(const Model& model, const ControllerOptions& options, Contr
     if (!(rows.col(m).dot(data.accel_step) > 0.0)) continue;
     weighted.col(m) = data.accel_step;
     const double rest =
-        data.accel_step.dot(data.tau_base) + pair.normal.dot(world_point_bias_acceleration(
-                                                 model, data.dynamics, pair.link, pair.point, v));
+        data.accel_step.dot(data.tau_base) +
+        pair.normal.dot(world_point_bias_acceleration(model, data.dynamics, pair.link, pair.point));
     const double separation =
         std::min(0.5 * omega * (priority.critical_distance - pair.distance), priority.yield_speed);
     const double desired = std::clamp(2.0 * omega * (separation - pair.distance_rate), 0.0,

@@ -91,11 +91,11 @@ void link_jacobian(const Model& model, const Data& data, int link,
   }
 }
 
-namespace {
-
 // Spatial velocities and q̈ = 0 accelerations at the world origin: v_i = v_λ(i) + S_i q̇_i,
 // a_i = a_λ(i) + (v_i ×ₘ S_i) q̇_i (Featherstone, RBDA §5.3, with Ṡ_i = v_i ×ₘ S_i).
-void bias_forward_pass(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
+void bias_accelerations(const Model& model, Data& data,
+                        const Eigen::Ref<const Eigen::VectorXd>& v) {
+  assert(v.size() == model.nq());
   for (int i = 0; i < model.nq(); ++i) {
     const int parent = model.joints[i].parent;
     const Vector6d& s = data.motion_subspace[i];
@@ -105,6 +105,8 @@ void bias_forward_pass(const Model& model, Data& data, const Eigen::Ref<const Ei
     if (parent >= 0) data.acceleration[i] += data.acceleration[parent];
   }
 }
+
+namespace {
 
 // From spatial to classical at a world point p of joint `joint`'s body:
 // a_p = a_O + α × p + ω × (v_O + ω × p).
@@ -119,8 +121,7 @@ Eigen::Vector3d classical_acceleration(const Data& data, int joint, const Eigen:
 
 Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
                                 const Eigen::Ref<const Eigen::VectorXd>& v) {
-  assert(v.size() == model.nq());
-  bias_forward_pass(model, data, v);
+  bias_accelerations(model, data, v);
   const int joint = model.links[link].joint;
   if (joint < 0) return Vector6d::Zero();
   Vector6d out;
@@ -129,11 +130,8 @@ Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
   return out;
 }
 
-Eigen::Vector3d world_point_bias_acceleration(const Model& model, Data& data, int link,
-                                              const Eigen::Vector3d& point_in_world,
-                                              const Eigen::Ref<const Eigen::VectorXd>& v) {
-  assert(v.size() == model.nq());
-  bias_forward_pass(model, data, v);
+Eigen::Vector3d world_point_bias_acceleration(const Model& model, const Data& data, int link,
+                                              const Eigen::Vector3d& point_in_world) {
   const int joint = model.links[link].joint;
   if (joint < 0) return Eigen::Vector3d::Zero();
   return classical_acceleration(data, joint, point_in_world);

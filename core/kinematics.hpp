@@ -40,11 +40,15 @@ void world_point_jacobian(const Model& model, const Data& data, int link,
 Vector6d link_bias_acceleration(const Model& model, Data& data, int link,
                                 const Eigen::Ref<const Eigen::VectorXd>& v);
 
+/// Every body's spatial velocity and q̈ = 0 acceleration at (q, q̇) into data.velocity and
+/// data.acceleration (RNEA's forward pass without gravity), for world_point_bias_acceleration.
+/// Requires forward_kinematics at q.
+void bias_accelerations(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v);
+
 /// J̇ q̇ of world_point_jacobian: the classical acceleration (world frame) at q̈ = 0 of the point
 /// `point_in_world` moving with the body of `link`, so that its acceleration is J q̈ + J̇ q̇.
-/// Fills data.velocity and data.acceleration as link_bias_acceleration does.
-Eigen::Vector3d world_point_bias_acceleration(const Model& model, Data& data, int link,
-                                              const Eigen::Vector3d& point_in_world,
-                                              const Eigen::Ref<const Eigen::VectorXd>& v);
+/// Requires bias_accelerations at (q, q̇), which serves any number of points.
+Eigen::Vector3d world_point_bias_acceleration(const Model& model, const Data& data, int link,
+                                              const Eigen::Vector3d& point_in_world);
 
 }  // namespace nsq::core
