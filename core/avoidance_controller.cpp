@@ -385,25 +385,30 @@ void yield_avoidance(const Model& model, const ControllerOptions& options, Contr
 
 // The speeds [v_lo, v_hi] joint i may have at q: `fraction` of its velocity limit, and the speed
 // from which it can still brake before `margin` from its position limits (±inf where it has
-// neither).
+// neither). With `restore`, a joint already past the margin gets a bound that returns it.
 void speed_bounds(const JointLimitOptions& limits, int i, double q, double fraction, double margin,
-                  double& v_lo, double& v_hi) {
+                  double& v_lo, double& v_hi, bool restore = false) {
   v_hi = std::numeric_limits<double>::infinity();
   v_lo = -v_hi;
   if (limits.velocity.size() > i && limits.velocity[i] > 0) {
     v_hi = fraction * limits.velocity[i];
     v_lo = -v_hi;
   }
+  const double fastest_return = v_hi;
   if (limits.upper.size() > i && std::isfinite(limits.upper[i])) {
     // Braking planned at half the deceleration the bounds allow: the rest is margin for a
     // controller model that is not the plant's.
     const bool has_accel = limits.acceleration.size() > i;
     const double braking =
         has_accel ? 0.5 * limits.acceleration_fraction * limits.acceleration[i] : limits.braking;
-    const double room_up = std::max(0.0, limits.upper[i] - margin - q);
-    const double room_down = std::max(0.0, q - limits.lower[i] - margin);
-    v_hi = std::min(v_hi, std::sqrt(2.0 * braking * room_up));
-    v_lo = std::max(v_lo, -std::sqrt(2.0 * braking * room_down));
+    const double room_up = limits.upper[i] - margin - q;
+    const double room_down = q - limits.lower[i] - margin;
+    v_hi = std::min(v_hi, std::sqrt(2.0 * braking * std::max(0.0, room_up)));
+    v_lo = std::max(v_lo, -std::sqrt(2.0 * braking * std::max(0.0, room_down)));
+    // Past the margin (a push got it there), a return that would cover the excess in one
+    // horizon (Flacco et al. 2015's (Q_max − q)/T), at most at the velocity bound.
+    if (restore && room_up < 0.0) v_hi = std::max(room_up / limits.horizon, -fastest_return);
+    if (restore && room_down < 0.0) v_lo = std::min(-room_down / limits.horizon, fastest_return);
   }
 }
 
@@ -451,11 +456,12 @@ void estimate_external_torque(const JointLimitOptions& limits, ControllerData& d
 
 // The joint limits over the task, the last resort (the hard constraints of Flacco et al. 2015
 // rank above every task): where the plant's acceleration under τ, predicted with τ̂_ext, would
-// take a joint past `override_fraction` of its velocity limit one horizon ahead (or towards its
-// position limit faster than it can brake), that joint's acceleration is set to the bound (at
-// most the acceleration limit of deceleration) by the joint-space torque A Δq̈, which moves the
-// end effector. The null-space bounds keep every joint below velocity_fraction unless a push
-// or a model error overwhelms them, so this acts only then. Fills data.tau_override.
+// take a joint past `override_fraction` of its velocity limit one horizon ahead (or within half
+// the position margin of its limit faster than it can brake, or leaves it there where a push
+// got it), that joint's acceleration is set to the bound (at most the acceleration limit of
+// deceleration) by the joint-space torque A Δq̈, which moves the end effector. The null-space bounds
+// keep every joint below velocity_fraction unless a push or a model error overwhelms them, so this
+// acts only then. Fills data.tau_override.
 void override_task(const Model& model, const JointLimitOptions& limits, ControllerData& data,
                    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a,
                    const Eigen::VectorXd& h_plus_g) {
@@ -467,7 +473,8 @@ void override_task(const Model& model, const JointLimitOptions& limits, Controll
   bool any = false;
   for (int i = 0; i < model.nq(); ++i) {
     double v_lo, v_hi;
-    speed_bounds(limits, i, data.dynamics.q[i], limits.override_fraction, 0.0, v_lo, v_hi);
+    speed_bounds(limits, i, data.dynamics.q[i], limits.override_fraction,
+                 0.5 * limits.position_margin, v_lo, v_hi, true);
     const double deceleration = limits.acceleration.size() > i
                                     ? limits.acceleration[i]
                                     : std::numeric_limits<double>::infinity();

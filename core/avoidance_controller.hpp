@@ -30,8 +30,9 @@
 // null-space term as a whole, which keeps the primary task exact and treats every joint alike.
 // The bounds predict the plant with τ̂_ext, the torque it received beyond the last command
 // (external_torque_filter), so they brake against a push or a model error; where even so a
-// joint would pass override_fraction of its velocity limit, the joint limits override the task
-// in the joint space (the only term that moves the end effector, and only then).
+// joint would pass override_fraction of its velocity limit, or come within half the position
+// margin of its limit (a push holding it there is pushed back), the joint limits override the
+// task in the joint space (the only term that moves the end effector, and only then).
 //
 // `safety` priority (Priority): a pair's activation λ rises smoothly (C¹) from 0 to 1 over the
 // transition width below avoidance.critical_distance, measured on the distance the link would

@@ -13,6 +13,7 @@
 // - The base frame of a fixed-base multibody is its world transform (here the model's base
 //   frame, identity); links whose parent is −1 use it as their parent "COM" frame.
 
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -172,6 +173,51 @@ btDefaultCollisionConstructionInfo small_pools() {
   info.m_defaultMaxCollisionAlgorithmPoolSize = 512;
   return info;
 }
+
+// A soft contact's spring and damper describe the surface, not Bullet's manifold: Bullet gives
+// every manifold point the full stiffness and damping, so the force on a link doubles, then
+// halves, as its contact gains and loses points (a one-tick push of 0.2 rad/s on a joint as a
+// second point appears). Before each solve, the penetrating points of one link and one obstacle
+// share the pair's stiffness and damping.
+class SharedStiffnessWorld : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void solveConstraints(btContactSolverInfo& info) override {
+    share_contact_stiffness();
+    btMultiBodyDynamicsWorld::solveConstraints(info);
+  }
+
+ private:
+  void share_contact_stiffness() {
+    btDispatcher* dispatcher = getDispatcher();
+    const int count = dispatcher->getNumManifolds();
+    for (int m = 0; m < count; ++m) {
+      btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      const btCollisionObject* a = manifold->getBody0();
+      const btCollisionObject* b = manifold->getBody1();
+      const int flag = btCollisionObject::CF_HAS_CONTACT_STIFFNESS_DAMPING;
+      if (!(a->getCollisionFlags() & flag) && !(b->getCollisionFlags() & flag)) continue;
+      int points = 0;  // penetrating points of this pair, over all its manifolds
+      for (int k = 0; k < count; ++k) {
+        const btPersistentManifold* other = dispatcher->getManifoldByIndexInternal(k);
+        const bool same = (other->getBody0() == a && other->getBody1() == b) ||
+                          (other->getBody0() == b && other->getBody1() == a);
+        if (!same) continue;
+        for (int p = 0; p < other->getNumContacts(); ++p)
+          points += other->getContactPoint(p).getDistance() < 0 ? 1 : 0;
+      }
+      if (points < 2) continue;
+      const btScalar stiffness = btManifoldResult::calculateCombinedContactStiffness(a, b);
+      const btScalar damping = btManifoldResult::calculateCombinedContactDamping(a, b);
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        btManifoldPoint& point = manifold->getContactPoint(p);
+        if (!(point.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING)) continue;
+        point.m_combinedContactStiffness1 = stiffness / points;
+        point.m_combinedContactDamping1 = damping / points;
+      }
+    }
+  }
+};
 
 }  // namespace
 
@@ -378,8 +424,8 @@ World::World(const core::Model& model, const WorldOptions& options)
                                 std::to_string(options.time_step));
   }
   s.broadphase.getOverlappingPairCache()->setInternalGhostPairCallback(&s.pair_counter);
-  s.world = std::make_unique<btMultiBodyDynamicsWorld>(&s.dispatcher, &s.broadphase, &s.solver,
-                                                       &s.collision_configuration);
+  s.world = std::make_unique<SharedStiffnessWorld>(&s.dispatcher, &s.broadphase, &s.solver,
+                                                   &s.collision_configuration);
   s.world->setGravity(to_bt(options.gravity));
   // Bounds of sleeping objects (static obstacles) are not recomputed every step.
   s.world->setForceUpdateAllAabbs(false);

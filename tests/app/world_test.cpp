@@ -384,6 +384,41 @@ TEST(World, ContactNamesTheMergedLinkItTouches) {
   }
 }
 
+TEST(World, SoftContactForceDoesNotDependOnTheManifoldsPointCount) {
+  // The stick's box arm (top face at z = 0.52) pressed 3 mm deep at x = 0.2 by the box
+  // obstacle's face (as a triangle mesh: Bullet reports four points) and by the box's convex
+  // hull (one point). Each step starts
+  // the arm at rest, so the joint speed after it is the contact's angular impulse: the surface's
+  // spring and damper at the same depth and lever give the same one, whatever the count.
+  const core::Model model = core::load_urdf_string(stick_urdf(), "stick.urdf", ".");
+  WorldOptions options;
+  options.gravity.setZero();
+  options.joint_limits = false;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(1);
+  const double depth = 0.003;
+  const collision::TriangleMesh mesh =
+      collision::load_mesh(test::source_path("assets/obstacles/box.obj"));
+  const auto impulse = [&](bool convex, std::size_t& points) {
+    World world(model, options);
+    world.add_obstacle(mesh, Eigen::Isometry3d(Eigen::Translation3d(0.2, 0, 0.52 + 0.05 - depth)),
+                       convex);
+    Eigen::VectorXd q(1), v(1);
+    world.set_state(zero, zero);
+    world.step(zero);
+    world.read_state(q, v);
+    points = world.contacts().size();
+    return v[0];
+  };
+  std::size_t face_points = 0, hull_points = 0;
+  const double face = impulse(false, face_points);
+  const double hull = impulse(true, hull_points);
+  ASSERT_GE(face_points, 3u);  // the face gives several points, or the case tests nothing
+  ASSERT_EQ(hull_points, 1u);
+  EXPECT_GT(hull, 0.0);  // pushed down at +x: about +y
+  // 5 %: the points' levers and normals differ slightly; sharing off, the face gives 2.1x.
+  EXPECT_NEAR(face, hull, 0.05 * hull);
+}
+
 TEST(World, JointLimitsAreEnforced) {
   const core::Model& model = panda();
   core::Data data(model);

@@ -213,6 +213,44 @@ TEST_F(HeldTask, InertiaDampingDeceleratesSelfMotionAtItsRate) {
   EXPECT_TRUE(CompareMatrices(acceleration(20.0) - undamped, -20.0 * v, 1e-9));
 }
 
+// The override's position limit: a joint a push has left within half the position margin of its
+// limit (at rest) is accelerated back at the acceleration limit; one within the margin but
+// outside that half is left alone (the null-space bounds keep it from moving further).
+TEST_F(HeldTask, OverrideReturnsAJointPushedNearItsPositionLimit) {
+  options.limits.lower = model.lower_limits();
+  options.limits.upper = model.upper_limits();
+  options.limits.velocity = model.velocity_limits();
+  options.limits.acceleration = Eigen::VectorXd(7);
+  options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
+  options.limits.external_torque_filter = 0.0;
+  const double margin = options.limits.position_margin;
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  struct Case {
+    int joint;
+    bool upper;       // near the upper limit, else the lower
+    double offset;    // rad from the limit, inwards
+    double returned;  // the joint's expected acceleration, rad/s²
+  };
+  const Case cases[] = {{0, true, 0.2 * margin, -15.0},  // joint 1, minus its acceleration limit
+                        {3, false, 0.2 * margin, 12.5},  // joint 4
+                        {0, true, 0.8 * margin, 0.0},
+                        {3, false, 0.8 * margin, 0.0}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE("joint " + std::to_string(c.joint + 1) + " at " + std::to_string(c.offset));
+    Eigen::VectorXd q = test::panda_ready();
+    q[c.joint] = c.upper ? model.upper_limits()[c.joint] - c.offset
+                         : model.lower_limits()[c.joint] + c.offset;
+    hold_current_pose(model, ee, data, q);
+    compute_control(model, ee, options, data, q, v, {});
+    Data d(model);
+    forward_kinematics(model, d, q);
+    const Eigen::VectorXd accel = compute_mass_matrix(model, d).llt().solve(
+        data.tau - compute_nonlinear_effects(model, d, v));
+    EXPECT_NEAR(accel[c.joint], c.returned, 1e-6);
+    if (c.returned == 0.0) EXPECT_EQ(data.tau_override.norm(), 0.0);
+  }
+}
+
 // The commanded torque never changes by more than the rate times dt, from the torque at rest.
 TEST_F(HeldTask, TorqueRateStaysWithinItsLimit) {
   options.torque_limits = model.effort_limits();
