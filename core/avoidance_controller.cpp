@@ -264,6 +264,7 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
   data.active_previous.swap(data.active);
   data.active.clear();
   data.activation = 0.0;
+  data.task_scale = 1.0;
   int critical = -1;
   for (const LinkProximity& p : proximities) {
     if (!std::isfinite(p.distance) || !p.normal.allFinite() || !p.p_link.allFinite()) {
@@ -317,6 +318,39 @@ void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
   if (normal_accel >= 0.0) return;
   data.tau_task.noalias() -=
       (data.activation * normal_accel / inverse_mass) * data.j_critical.transpose();
+}
+
+void acceleration_bounds(const JointLimitOptions& limits, int i, double q, double v, double& lo,
+                         double& hi);
+void narrow(double base, double step, double lo, double hi, double& s_lo, double& s_hi);
+
+// Safety priority, while the task yields: the task's torque beyond h + g is scaled towards the
+// largest s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, at least
+// to task_share, by the activation: s = 1 − λ (1 − max(s_T, task_share)). A task pulling a
+// yielding end effector back would otherwise take a joint past its acceleration bound, which
+// leaves the joint bounds no share for the yield (the task scaling of Flacco, De Luca & Khatib
+// 2015, §IV, where the task may give way); the floor keeps the end effector from being left to
+// the obstacle's push. A joint τ̂_ext alone takes outside its bounds may stay there, but the task
+// must not take it farther.
+void scale_task_to_bounds(const Model& model, const ControllerOptions& options,
+                          ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,
+                          const Eigen::VectorXd& h_plus_g) {
+  data.tau_step = data.tau_task - h_plus_g;
+  data.accel_step = data.tau_step;
+  data.llt.solveInPlace(data.accel_step);
+  data.accel_base = data.tau_external;
+  data.llt.solveInPlace(data.accel_base);
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < model.nq(); ++i) {
+    double bound_lo, bound_hi;
+    acceleration_bounds(options.limits, i, data.dynamics.q[i], v[i], bound_lo, bound_hi);
+    const double base = data.accel_base[i];
+    narrow(base, data.accel_step[i], std::min(bound_lo, base), std::max(bound_hi, base), lo, hi);
+  }
+  const double share = std::max(options.priority.task_share, hi);  // s = 0 keeps every bound
+  const double scale = 1.0 - data.activation * (1.0 - std::min(1.0, share));
+  data.task_scale = scale;
+  data.tau_task = h_plus_g + scale * data.tau_step;
 }
 
 // Safety priority: each activated pair is a unilateral constraint on its link point's normal
@@ -629,6 +663,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau_direct.setZero();
   if (critical >= 0) {
     yield_task(data, h_plus_g);
+    if (options.priority.task_share < 1.0) scale_task_to_bounds(model, options, data, v, h_plus_g);
     yield_avoidance(model, options, data, v, h_plus_g);
   }
   if (options.tracking.enabled()) track_target(model, options, data, v);

@@ -127,6 +127,9 @@ struct PriorityOptions {
   double yield_bandwidth = 30.0;
   /// m/s, v_s: the fastest the yield separates a link from its obstacle.
   double yield_speed = 0.05;
+  /// The least share of the task's torque (beyond h + g) kept while yielding, where the joint
+  /// bounds would leave it less (scaled in by λ); 1: the task is never scaled.
+  double task_share = 0.5;
 };
 
 struct ControllerOptions {
@@ -218,7 +221,10 @@ struct ControllerData {
   /// r of the last tick: the share of the way from the last avoidance torque to this one's the
   /// torque limits and rate allowed (1: all of it).
   double rate_scale = 1.0;
-  double activation = 0.0;    ///< the largest λ over the active pairs (safety priority)
+  double activation = 0.0;  ///< the largest λ over the active pairs (safety priority)
+  /// The share of the task's torque (beyond h + g) the joint bounds left it in the last tick
+  /// (safety priority, while yielding; 1: all of it).
+  double task_scale = 1.0;
   bool rate_limited = false;  ///< the last tick's torque was clipped to the torque rate
   long infeasible_ticks = 0;  ///< ticks where no scale kept every joint bound (counted)
   /// Numerical warnings, counted over the run (MuJoCo-style), not printed per tick.

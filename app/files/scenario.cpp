@@ -470,6 +470,9 @@ void read_avoidance(MapReader& top, Scenario& s) {
   priority.yield_speed = r.number(
       "yield_speed", priority.yield_speed, [](double x) { return x > 0 && x <= 10; },
       "a speed in (0, 10] (m/s)");
+  priority.task_share = r.number(
+      "yield_task_share", priority.task_share, [](double x) { return x >= 0 && x <= 1; },
+      "a share in [0, 1] (1: the task is never scaled)");
   double& band = s.controller.projection.sign_band;
   band = r.number(
       "sign_band", band, [](double x) { return x >= 0 && x <= 1; }, "a cosine in [0, 1]");

@@ -189,6 +189,26 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
   }
 }
 
+// A sphere passing the hand at 20 cm/s, link 5 yielding under safety priority: the task pulling
+// the end effector back takes joint 2 past its acceleration bound, which leaves the joint bounds
+// no room for the yield, and the sphere touches (unprojected); with the task scaled towards the
+// bounds while the pair is activated (the default yield_task_share, 0.5) both modes keep it more
+// than 2 cm away within the limits.
+TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
+  Scenario scenario = held("hand_pass");
+  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary s = run(scenario, mode);
+    EXPECT_EQ(s.contact_steps, 0) << core::mode_name(mode);
+    EXPECT_GT(s.min_clearance_m, 0.02) << core::mode_name(mode);
+    EXPECT_GT(s.task_yield_time_s, 0.0) << core::mode_name(mode);
+    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
+    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
+  }
+  scenario.controller.priority.task_share = 1.0;
+  EXPECT_GT(run(scenario, AvoidanceMode::kUnprojected).contact_steps, 0);
+}
+
 // A sphere at 20 cm/s into the elbow from the front: strict priority lets it touch; under safety
 // priority the yield (an acceleration task on the elbow above the end-effector task, planned with
 // the closing speed) keeps it clear within the limits in both modes, by more than a centimetre;
