@@ -324,17 +324,19 @@ void acceleration_bounds(const JointLimitOptions& limits, int i, double q, doubl
                          double& hi);
 void narrow(double base, double step, double lo, double hi, double& s_lo, double& s_hi);
 
-// Safety priority, while the task yields: the task's torque beyond h + g is scaled towards the
-// largest s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, at least
-// to task_share, by the activation: s = 1 − λ (1 − max(s_T, task_share)). A task pulling a
-// yielding end effector back would otherwise take a joint past its acceleration bound, which
-// leaves the joint bounds no share for the yield (the task scaling of Flacco, De Luca & Khatib
-// 2015, §IV, where the task may give way); the floor keeps the end effector from being left to
-// the obstacle's push. A joint τ̂_ext alone takes outside its bounds may stay there, but the task
-// must not take it farther.
+// The task's torque beyond h + g scaled towards the largest s_T ∈ [0, 1] whose joint
+// accelerations (with τ̂_ext) keep the joint bounds, to no less than `floor`, by `weight`:
+// s = 1 − weight (1 − max(s_T, floor)) (the task scaling of Flacco, De Luca & Khatib 2015, §IV,
+// where the task may give way). Under safety priority while the task yields (weight λ, floor
+// task_share): a task pulling the yielding end effector back would otherwise take a joint past
+// its acceleration bound and leave the bounds no share for the yield. Under strict priority while
+// the task recovers from a push (its error beyond the clamp; weight 1, floor recovery_share):
+// the return would otherwise whip a joint past its velocity limit. The floor keeps the end
+// effector from being left to the obstacle. A joint τ̂_ext alone takes outside its bounds may
+// stay there, but the task must not take it farther.
 void scale_task_to_bounds(const Model& model, const ControllerOptions& options,
                           ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,
-                          const Eigen::VectorXd& h_plus_g) {
+                          const Eigen::VectorXd& h_plus_g, double weight, double floor) {
   data.tau_step = data.tau_task - h_plus_g;
   data.accel_step = data.tau_step;
   data.llt.solveInPlace(data.accel_step);
@@ -347,8 +349,8 @@ void scale_task_to_bounds(const Model& model, const ControllerOptions& options,
     const double base = data.accel_base[i];
     narrow(base, data.accel_step[i], std::min(bound_lo, base), std::max(bound_hi, base), lo, hi);
   }
-  const double share = std::max(options.priority.task_share, hi);  // s = 0 keeps every bound
-  const double scale = 1.0 - data.activation * (1.0 - std::min(1.0, share));
+  const double share = std::max(floor, hi);  // s = 0 keeps every bound
+  const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
   data.task_scale = scale;
   data.tau_task = h_plus_g + scale * data.tau_step;
 }
@@ -663,8 +665,17 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau_direct.setZero();
   if (critical >= 0) {
     yield_task(data, h_plus_g);
-    if (options.priority.task_share < 1.0) scale_task_to_bounds(model, options, data, v, h_plus_g);
+    if (options.priority.task_share < 1.0) {
+      scale_task_to_bounds(model, options, data, v, h_plus_g, data.activation,
+                           options.priority.task_share);
+    }
     yield_avoidance(model, options, data, v, h_plus_g);
+  } else if (options.priority.priority == Priority::kStrict &&
+             options.limits.recovery_share < 1.0 &&
+             (data.position_error.norm() > options.max_position_error ||
+              data.rotation_error > options.max_orientation_error)) {
+    // The task recovering from a push (its error beyond the clamp): scaled to the bounds too.
+    scale_task_to_bounds(model, options, data, v, h_plus_g, 1.0, options.limits.recovery_share);
   }
   if (options.tracking.enabled()) track_target(model, options, data, v);
 

@@ -104,6 +104,11 @@ struct JointLimitOptions {
   /// joint space, moving the end effector); 0: off. Above velocity_fraction, so that it acts
   /// only where a push or a model error overwhelms the null-space bounds.
   double override_fraction = 0.97;
+  /// Strict priority, while the task recovers from a push (its error beyond max_position_error
+  /// or max_orientation_error): its torque beyond h + g is scaled down as far as the joint
+  /// acceleration bounds need, to no less than this share; 1: never scaled. (Under safety
+  /// priority PriorityOptions::task_share acts while yielding.)
+  double recovery_share = 0.5;
 };
 
 /// Whether the end-effector task may yield to avoidance.

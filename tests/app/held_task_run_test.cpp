@@ -154,8 +154,12 @@ void ExpectVelocityReflex(const RunSummary& s) {
 // drives a self-motion the controller's model does not know of. With the external-torque
 // estimate the joint bounds see it and brake; without it (the bounds and the override then trust
 // the model alone) joint 1 runs past its velocity limit, or, overridden, into its position limit.
+// The task's recovery scaling is off here: the push leaves the end effector beyond the clamp, and
+// the scaled return alone would keep this run within the limits too.
 TEST(ExternalTorque, TheBoundsBrakeAgainstAPushTheModelDoesNotKnow) {
   Scenario scenario = held("wrist_push");
+  ExpectTouchedWithinTheLimits(scenario);
+  scenario.controller.limits.recovery_share = 1.0;
   ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.external_torque_filter = 0.0;
   EXPECT_TRUE(run(scenario).reflex.has_value());
@@ -170,6 +174,23 @@ TEST(Override, TheJointLimitsOverrideTheTaskWhenAHitOverwhelmsTheNullSpace) {
   ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.override_fraction = 0.0;
   ExpectVelocityReflex(run(scenario));
+}
+
+// A sphere driving 5-6 cm into links 1 and 2 (which no self-motion moves away) pushes the end
+// effector 6-7 cm off; when it lets go, the task's return would whip joint 3 past its velocity
+// limit. Scaled to the joint bounds while it recovers (recovery_share 0.5) it stays within them.
+TEST(Recovery, TheTaskReturnsFromAPushWithinTheJointBounds) {
+  Scenario scenario = held("base_push");
+  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kStrict);
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary s = run(scenario, mode);
+    EXPECT_GT(s.contact_steps, 0) << core::mode_name(mode);
+    EXPECT_GT(s.ee_pos_drift_max_m, 0.05) << core::mode_name(mode);
+    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
+    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
+  }
+  scenario.controller.limits.recovery_share = 1.0;
+  ExpectVelocityReflex(run(scenario, AvoidanceMode::kUnprojected));
 }
 
 // Where the null space cannot move the elbow aside, strict priority lets the sphere touch; safety
