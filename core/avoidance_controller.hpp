@@ -32,7 +32,10 @@
 // (external_torque_filter), so they brake against a push or a model error; where even so a
 // joint would pass override_fraction of its velocity limit, or come within half the position
 // margin of its limit (a push holding it there is pushed back), the joint limits override the
-// task in the joint space (the only term that moves the end effector, and only then).
+// task in the joint space (the only term that moves the end effector, and only then). Under
+// strict priority, a task recovering from a push (its error beyond the clamp below) is scaled
+// down to the joint acceleration bounds, to no less than limits.recovery_share, so that its
+// return does not whip a joint past its velocity limit.
 //
 // `safety` priority (Priority): a pair's activation λ rises smoothly (C¹) from 0 to 1 over the
 // transition width below avoidance.critical_distance, measured on the distance the link would
@@ -45,7 +48,9 @@
 // activated pairs together (a projected Gauss–Seidel on their coupled normal accelerations, as a
 // contact solver does) against the normal acceleration the rest of the command, J̇ q̇ and τ̂_ext
 // give; the task torque's share that pushes the most activated link towards its obstacle is
-// removed (a 1-D priority inversion), and the task is handed back as λ falls. The
+// removed (a 1-D priority inversion), the rest of the task's torque is scaled towards the joint
+// acceleration bounds (to no less than priority.task_share, blended in by λ) so that the bounds
+// leave the yield room, and the task is handed back as λ falls. The
 // activation-weighted blend of a task hierarchy follows Dietrich, Wimböck, Albu-Schäffer &
 // Hirzinger, "Integration of reactive, torque-based self-collision avoidance into a task
 // hierarchy", IEEE T-RO 28(6), 2012; the acceleration-level unilateral constraint, Mansard, Khatib
