@@ -495,9 +495,9 @@ void estimate_external_torque(const JointLimitOptions& limits, ControllerData& d
 // take a joint past `override_fraction` of its velocity limit one horizon ahead (or within half
 // the position margin of its limit faster than it can brake, or leaves it there where a push
 // got it), that joint's acceleration is set to the bound (at most the acceleration limit of
-// deceleration) by the joint-space torque A Δq̈, which moves the end effector. The null-space bounds
-// keep every joint below velocity_fraction unless a push or a model error overwhelms them, so this
-// acts only then. Fills data.tau_override.
+// deceleration) by the joint-space torque A Δq̈, which moves the end effector. The null-space
+// bounds keep every joint below velocity_fraction unless a push or a model error overwhelms
+// them, so this acts only then. Fills data.tau_override.
 void override_task(const Model& model, const JointLimitOptions& limits, ControllerData& data,
                    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a,
                    const Eigen::VectorXd& h_plus_g) {
