@@ -1,8 +1,8 @@
 // The Bullet plant against core's model: same torque, same acceleration (the Panda and a
 // branched tree with a prismatic joint); gravity torques hold the arm; energy is conserved up to
 // the integrator's first-order error; torques act for one step only; contacts with obstacles
-// name the right link with the geometric depth; joint limits and damping act; a steady-state
-// step does not allocate.
+// name the right link with the geometric depth, and a soft contact's push does not grow with
+// Bullet's count of points; joint limits and damping act; a steady-state step does not allocate.
 
 #include <gtest/gtest.h>
 
@@ -387,9 +387,9 @@ TEST(World, ContactNamesTheMergedLinkItTouches) {
 TEST(World, SoftContactForceDoesNotDependOnTheManifoldsPointCount) {
   // The stick's box arm (top face at z = 0.52) pressed 3 mm deep at x = 0.2 by the box
   // obstacle's face (as a triangle mesh: Bullet reports four points) and by the box's convex
-  // hull (one point). Each step starts
-  // the arm at rest, so the joint speed after it is the contact's angular impulse: the surface's
-  // spring and damper at the same depth and lever give the same one, whatever the count.
+  // hull (one point). The step starts the arm at rest, so the joint speed after it is the
+  // contact's angular impulse: the surface's spring and damper at the same depth and lever give
+  // the same one, whatever the count.
   const core::Model model = core::load_urdf_string(stick_urdf(), "stick.urdf", ".");
   WorldOptions options;
   options.gravity.setZero();
