@@ -1,7 +1,7 @@
 // The held task at speed and within the limits (issue 14): the operational-space law is exact
 // with J̇_P q̇, null-space terms never reach the end effector, the joint-limit scale keeps the
-// bounds one step ahead, the torque rate stays within its limit, and safety priority yields
-// smoothly.
+// bounds one step ahead, the override returns a joint pushed near its position limit, the torque
+// rate stays within its limit, and safety priority yields smoothly.
 
 #include <gtest/gtest.h>
 
