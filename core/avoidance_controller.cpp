@@ -264,7 +264,6 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
   data.active_previous.swap(data.active);
   data.active.clear();
   data.activation = 0.0;
-  data.task_scale = 1.0;
   int critical = -1;
   for (const LinkProximity& p : proximities) {
     if (!std::isfinite(p.distance) || !p.normal.allFinite() || !p.p_link.allFinite()) {
@@ -318,41 +317,6 @@ void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
   if (normal_accel >= 0.0) return;
   data.tau_task.noalias() -=
       (data.activation * normal_accel / inverse_mass) * data.j_critical.transpose();
-}
-
-void acceleration_bounds(const JointLimitOptions& limits, int i, double q, double v, double& lo,
-                         double& hi);
-void narrow(double base, double step, double lo, double hi, double& s_lo, double& s_hi);
-
-// The task's torque beyond h + g scaled towards the largest s_T ∈ [0, 1] whose joint
-// accelerations (with τ̂_ext) keep the joint bounds, to no less than `floor`, by `weight`:
-// s = 1 − weight (1 − max(s_T, floor)) (the task scaling of Flacco, De Luca & Khatib 2015, §IV,
-// where the task may give way). Under safety priority while the task yields (weight λ, floor
-// task_share): a task pulling the yielding end effector back would otherwise take a joint past
-// its acceleration bound and leave the bounds no share for the yield. Under strict priority while
-// the task recovers from a push (its error beyond the clamp; weight 1, floor recovery_share):
-// the return would otherwise whip a joint past its velocity limit. The floor keeps the end
-// effector from being left to the obstacle. A joint τ̂_ext alone takes outside its bounds may
-// stay there, but the task must not take it farther.
-void scale_task_to_bounds(const Model& model, const ControllerOptions& options,
-                          ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,
-                          const Eigen::VectorXd& h_plus_g, double weight, double floor) {
-  data.tau_step = data.tau_task - h_plus_g;
-  data.accel_step = data.tau_step;
-  data.llt.solveInPlace(data.accel_step);
-  data.accel_base = data.tau_external;
-  data.llt.solveInPlace(data.accel_base);
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < model.nq(); ++i) {
-    double bound_lo, bound_hi;
-    acceleration_bounds(options.limits, i, data.dynamics.q[i], v[i], bound_lo, bound_hi);
-    const double base = data.accel_base[i];
-    narrow(base, data.accel_step[i], std::min(bound_lo, base), std::max(bound_hi, base), lo, hi);
-  }
-  const double share = std::max(floor, hi);  // s = 0 keeps every bound
-  const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
-  data.task_scale = scale;
-  data.tau_task = h_plus_g + scale * data.tau_step;
 }
 
 // Safety priority: each activated pair is a unilateral constraint on its link point's normal
@@ -465,6 +429,16 @@ void acceleration_bounds(const JointLimitOptions& limits, int i, double q, doubl
   if (std::isfinite(v_lo)) lo = std::max(lo, (v_lo - v) / t);
 }
 
+// Every joint's acceleration bounds at (q, q̇) into data.accel_bound_lo/hi, once per tick: the
+// task scaling, the null-space braking and the limit scale all keep them.
+void joint_acceleration_bounds(const Model& model, const JointLimitOptions& limits,
+                               ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  for (int i = 0; i < model.nq(); ++i) {
+    acceleration_bounds(limits, i, data.dynamics.q[i], v[i], data.accel_bound_lo[i],
+                        data.accel_bound_hi[i]);
+  }
+}
+
 // τ̂_ext = A q̈ + h + g − τ_last with q̈ the change of the measured q̇ over the last period and
 // A, h + g those of the state the period started from:
 // what the plant received beyond the command (a contact, a payload, a model error), filtered
@@ -544,13 +518,40 @@ void narrow(double base, double step, double lo, double hi, double& s_lo, double
   }
 }
 
+// The task's torque beyond h + g scaled towards the largest s_T ∈ [0, 1] whose joint
+// accelerations (with τ̂_ext) keep the joint bounds, to no less than `floor`, by `weight`:
+// s = 1 − weight (1 − max(s_T, floor)) (the task scaling of Flacco, De Luca & Khatib 2015, §IV,
+// where the task may give way). Under safety priority while the task yields (weight λ, floor
+// task_share): a task pulling the yielding end effector back would otherwise take a joint past
+// its acceleration bound and leave the bounds no share for the yield. Under strict priority while
+// the task recovers from a push (its error beyond the clamp; weight 1, floor recovery_share):
+// the return would otherwise whip a joint past its velocity limit. The floor keeps the end
+// effector from being left to the obstacle. A joint τ̂_ext alone takes outside its bounds may
+// stay there, but the task must not take it farther.
+void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
+                          double weight, double floor) {
+  data.tau_step = data.tau_task - h_plus_g;
+  data.accel_step = data.tau_step;
+  data.llt.solveInPlace(data.accel_step);
+  data.accel_base = data.tau_external;
+  data.llt.solveInPlace(data.accel_base);
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < model.nq(); ++i) {
+    const double base = data.accel_base[i];
+    narrow(base, data.accel_step[i], std::min(data.accel_bound_lo[i], base),
+           std::max(data.accel_bound_hi[i], base), lo, hi);
+  }
+  const double share = std::max(floor, hi);  // s = 0 keeps every bound
+  const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
+  data.tau_task = h_plus_g + scale * data.tau_step;
+}
+
 // Saturation in the null space (Flacco et al. 2015): where the task and damping alone take a
 // joint outside its acceleration bounds (a joint coasting towards a velocity or position
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
 // to their bounds in the least-squares sense is added as the torque A Z c, which moves no end
-// effector (J_P A⁻¹ A Z c = J_P Z c = 0). Fills data.accel_bound_lo/hi and data.tau_brake.
-void brake_in_null_space(const Model& model, const ControllerOptions& options, ControllerData& data,
-                         const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a) {
+// effector (J_P A⁻¹ A Z c = J_P Z c = 0). Reads data.accel_bound_lo/hi; fills data.tau_brake.
+void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::MatrixXd& a) {
   const JointMatrix& z = data.projector.joint_basis;
   const int k = static_cast<int>(z.cols());
   JointMatrix normal = JointMatrix::Zero(k, k);
@@ -558,10 +559,7 @@ void brake_in_null_space(const Model& model, const ControllerOptions& options, C
   data.tau_brake.setZero();
   bool braking = false;
   for (int i = 0; i < model.nq(); ++i) {
-    double lo, hi;
-    acceleration_bounds(options.limits, i, data.dynamics.q[i], v[i], lo, hi);
-    data.accel_bound_lo[i] = lo;
-    data.accel_bound_hi[i] = hi;
+    const double lo = data.accel_bound_lo[i], hi = data.accel_bound_hi[i];
     const double base = data.accel_base[i];
     if (base >= lo && base <= hi) continue;
     const double target = base < lo ? std::min(lo, hi) : std::max(hi, lo);
@@ -581,12 +579,11 @@ void brake_in_null_space(const Model& model, const ControllerOptions& options, C
 // The largest s ∈ [0, 1] for τ = tau_base + s·tau_step that keeps every joint's acceleration
 // bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them; 0 when
 // even then s = 0 breaks one (counted).
-double kinematic_scale(const Model& model, const ControllerOptions& options, ControllerData& data,
-                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+double kinematic_scale(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
                        const Eigen::MatrixXd& a) {
   data.accel_base = data.tau_base - h_plus_g + data.tau_external;
   data.llt.solveInPlace(data.accel_base);
-  brake_in_null_space(model, options, data, v, a);
+  brake_in_null_space(model, data, a);
   data.accel_step = data.tau_step;
   data.llt.solveInPlace(data.accel_step);
   double lo = 0.0, hi = 1.0;
@@ -663,11 +660,11 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.projector = nullspace_projector(options.projector, data.j_p, a, projector_options);
   const int critical = avoidance_terms(model, options, data, proximities, v, dt);
   data.tau_direct.setZero();
+  joint_acceleration_bounds(model, options.limits, data, v);
   if (critical >= 0) {
     yield_task(data, h_plus_g);
     if (options.priority.task_share < 1.0) {
-      scale_task_to_bounds(model, options, data, v, h_plus_g, data.activation,
-                           options.priority.task_share);
+      scale_task_to_bounds(model, data, h_plus_g, data.activation, options.priority.task_share);
     }
     yield_avoidance(model, options, data, v, h_plus_g);
   } else if (options.priority.priority == Priority::kStrict &&
@@ -675,7 +672,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
              (data.position_error.norm() > options.max_position_error ||
               data.rotation_error > options.max_orientation_error)) {
     // The task recovering from a push (its error beyond the clamp): scaled to the bounds too.
-    scale_task_to_bounds(model, options, data, v, h_plus_g, 1.0, options.limits.recovery_share);
+    scale_task_to_bounds(model, data, h_plus_g, 1.0, options.limits.recovery_share);
   }
   if (options.tracking.enabled()) track_target(model, options, data, v);
 
@@ -698,7 +695,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     data.tau_step += data.tau_posture;
   }
   data.tau_base = data.tau_task + data.tau_damping;
-  data.limit_scale = kinematic_scale(model, options, data, v, h_plus_g, a);
+  data.limit_scale = kinematic_scale(model, data, h_plus_g, a);
   data.tau_avoidance = data.limit_scale * data.tau_step;
   if (options.mode == AvoidanceMode::kFull) {
     data.tau_base += data.tau_avoidance_previous;

@@ -231,10 +231,7 @@ struct ControllerData {
   /// r of the last tick: the share of the way from the last avoidance torque to this one's the
   /// torque limits and rate allowed (1: all of it).
   double rate_scale = 1.0;
-  double activation = 0.0;  ///< the largest λ over the active pairs (safety priority)
-  /// The share of the task's torque (beyond h + g) the joint bounds left it in the last tick
-  /// (safety priority, while yielding; 1: all of it).
-  double task_scale = 1.0;
+  double activation = 0.0;    ///< the largest λ over the active pairs (safety priority)
   bool rate_limited = false;  ///< the last tick's torque was clipped to the torque rate
   long infeasible_ticks = 0;  ///< ticks where no scale kept every joint bound (counted)
   /// Numerical warnings, counted over the run (MuJoCo-style), not printed per tick.
