@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "app/files/scenario.hpp"
 #include "app/sim/run.hpp"
@@ -133,14 +134,28 @@ TEST(PositionLimit, TheJointBrakesBeforeItsLimit) {
   EXPECT_LT(closest(false), 0.005);
 }
 
-// In both modes the obstacle touches, and the arm keeps its limits (no reflex).
-void ExpectTouchedWithinTheLimits(const Scenario& scenario) {
+// Both modes' runs of `scenario`, each checked to keep the arm within its limits (no reflex,
+// no joint past its velocity limit) and to touch the obstacle or not, as `touches` says; the
+// summaries (unprojected, projected) for the caller's own checks.
+std::vector<RunSummary> ExpectWithinTheLimits(const Scenario& scenario, bool touches) {
+  std::vector<RunSummary> summaries;
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary s = run(scenario, mode);
-    EXPECT_GT(s.contact_steps, 0) << core::mode_name(mode);
+    const RunSummary& s = summaries.emplace_back(run(scenario, mode));
+    EXPECT_EQ(s.contact_steps > 0, touches) << core::mode_name(mode);
     EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
     EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
   }
+  return summaries;
+}
+
+// In both modes the obstacle touches, and the arm keeps its limits (no reflex).
+std::vector<RunSummary> ExpectTouchedWithinTheLimits(const Scenario& scenario) {
+  return ExpectWithinTheLimits(scenario, true);
+}
+
+// In both modes the obstacle never touches, and the arm keeps its limits (no reflex).
+std::vector<RunSummary> ExpectClearWithinTheLimits(const Scenario& scenario) {
+  return ExpectWithinTheLimits(scenario, false);
 }
 
 // A run that broke a velocity limit, and stopped on it.
@@ -182,13 +197,8 @@ TEST(Override, TheJointLimitsOverrideTheTaskWhenAHitOverwhelmsTheNullSpace) {
 TEST(Recovery, TheTaskReturnsFromAPushWithinTheJointBounds) {
   Scenario scenario = held("base_push");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kStrict);
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary s = run(scenario, mode);
-    EXPECT_GT(s.contact_steps, 0) << core::mode_name(mode);
-    EXPECT_GT(s.ee_pos_drift_max_m, 0.05) << core::mode_name(mode);
-    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
-    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
-  }
+  for (const RunSummary& s : ExpectTouchedWithinTheLimits(scenario))
+    EXPECT_GT(s.ee_pos_drift_max_m, 0.05);
   scenario.controller.limits.recovery_share = 1.0;
   ExpectVelocityReflex(run(scenario, AvoidanceMode::kUnprojected));
 }
@@ -201,13 +211,8 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
   EXPECT_GT(strict.contact_steps, 0);
   EXPECT_EQ(strict.task_yield_time_s, 0.0);
   scenario.controller.priority.priority = core::Priority::kSafety;
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary safety = run(scenario, mode);
-    EXPECT_EQ(safety.contact_steps, 0) << core::mode_name(mode);
+  for (const RunSummary& safety : ExpectClearWithinTheLimits(scenario))
     EXPECT_GT(safety.task_yield_time_s, 0.0);
-    EXPECT_FALSE(safety.reflex.has_value());
-    EXPECT_LE(*safety.max_joint_speed_ratio, 1.0);
-  }
 }
 
 // A sphere passing the hand at 20 cm/s, link 5 yielding under safety priority: the task pulling
@@ -218,13 +223,9 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("hand_pass");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary s = run(scenario, mode);
-    EXPECT_EQ(s.contact_steps, 0) << core::mode_name(mode);
-    EXPECT_GT(s.min_clearance_m, 0.02) << core::mode_name(mode);
-    EXPECT_GT(s.task_yield_time_s, 0.0) << core::mode_name(mode);
-    EXPECT_FALSE(s.reflex.has_value()) << core::mode_name(mode);
-    EXPECT_LE(*s.max_joint_speed_ratio, 1.0) << core::mode_name(mode);
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
+    EXPECT_GT(s.min_clearance_m, 0.02);
+    EXPECT_GT(s.task_yield_time_s, 0.0);
   }
   scenario.controller.priority.task_share = 1.0;
   EXPECT_GT(run(scenario, AvoidanceMode::kUnprojected).contact_steps, 0);
@@ -238,12 +239,8 @@ TEST(Priority, TheYieldAccelerationKeepsAFastObstacleClear) {
   Scenario scenario = held("fast_front");
   EXPECT_GT(run(scenario).contact_steps, 0);
   scenario.controller.priority.priority = core::Priority::kSafety;
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
-    const RunSummary safety = run(scenario, mode);
-    EXPECT_EQ(safety.contact_steps, 0) << core::mode_name(mode);
-    EXPECT_GT(safety.min_clearance_m, 0.01) << core::mode_name(mode);
-    EXPECT_FALSE(safety.reflex.has_value());
-    EXPECT_LE(*safety.max_joint_speed_ratio, 1.0);
+  for (const RunSummary& safety : ExpectClearWithinTheLimits(scenario)) {
+    EXPECT_GT(safety.min_clearance_m, 0.01);
     EXPECT_LE(*safety.max_torque_rate_ratio, 1.0);
   }
   scenario.controller.priority.yield_acceleration = 0.05;

@@ -32,6 +32,15 @@ class HeldTask : public ::testing::Test {
   void SetUp() override {
     options.torque_limits = Eigen::VectorXd::Constant(7, 1e12);  // nothing clamps
   }
+  // The Panda's position and velocity limits (the URDF's) and acceleration limits (PANDA.md
+  // §1.3) for the joint bounds.
+  void use_panda_limits() {
+    options.limits.lower = model.lower_limits();
+    options.limits.upper = model.upper_limits();
+    options.limits.velocity = model.velocity_limits();
+    options.limits.acceleration = Eigen::VectorXd(7);
+    options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
+  }
   Eigen::VectorXd random_velocity(double fraction) {
     Eigen::VectorXd v(7);
     for (int i = 0; i < 7; ++i)
@@ -112,11 +121,7 @@ TEST_F(HeldTask, KinematicProjectorIsNotDecoupled) {
 // With the limits on, whatever the field asks, the joint accelerations the model predicts stay
 // within their bounds, so the velocity one horizon ahead stays within its fraction of the limit.
 TEST_F(HeldTask, LimitScaleKeepsAccelerationAndVelocityBounds) {
-  options.limits.lower = model.lower_limits();
-  options.limits.upper = model.upper_limits();
-  options.limits.velocity = model.velocity_limits();
-  options.limits.acceleration = Eigen::VectorXd(7);
-  options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
+  use_panda_limits();
   options.limits.torque_rate = 0.0;             // this test is about the kinematic bounds
   options.limits.external_torque_filter = 0.0;  // its "plant" does not move between ticks
   options.field.gain = 0.05;                    // a field 25 times the Fig. 5 one
@@ -217,11 +222,7 @@ TEST_F(HeldTask, InertiaDampingDeceleratesSelfMotionAtItsRate) {
 // limit (at rest) is accelerated back at the acceleration limit; one within the margin but
 // outside that half is left alone (the null-space bounds keep it from moving further).
 TEST_F(HeldTask, OverrideReturnsAJointPushedNearItsPositionLimit) {
-  options.limits.lower = model.lower_limits();
-  options.limits.upper = model.upper_limits();
-  options.limits.velocity = model.velocity_limits();
-  options.limits.acceleration = Eigen::VectorXd(7);
-  options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
+  use_panda_limits();
   options.limits.external_torque_filter = 0.0;
   const double margin = options.limits.position_margin;
   const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
