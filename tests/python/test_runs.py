@@ -175,8 +175,11 @@ def test_threads_run_in_parallel_and_give_the_same_results():
 
 def test_a_run_releases_the_gil():
     """While a run ticks in another thread, this thread keeps running Python: the longest pause
-    between its steps is far shorter than the run (with the GIL held it would span the run)."""
-    scenario = nsq.load_scenario(FIG5)
+    between its steps is far shorter than the run (with the GIL held it would span the run). The
+    run is made ten times Fig. 5's length (about 2 s of wall time) so that the scheduler's pauses
+    on a loaded two-core machine (up to about 0.1 s under `ctest -j`, with the browser test
+    beside it) stay far below half of it."""
+    scenario = nsq.load_scenario(FIG5, {"simulation.duration": 80.0})
     done = []
     worker = threading.Thread(target=lambda: done.append(nsq.run(scenario, "projected",
                                                                   timeseries=False)))
