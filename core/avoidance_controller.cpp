@@ -464,17 +464,36 @@ void estimate_external_torque(const JointLimitOptions& limits, ControllerData& d
   data.has_previous = true;
 }
 
+// Narrows [s_lo, s_hi] to the s with lo ≤ base + s·step ≤ hi.
+void narrow(double base, double step, double lo, double hi, double& s_lo, double& s_hi) {
+  if (step > 0.0) {
+    s_lo = std::max(s_lo, (lo - base) / step);
+    s_hi = std::min(s_hi, (hi - base) / step);
+  } else if (step < 0.0) {
+    s_lo = std::max(s_lo, (hi - base) / step);
+    s_hi = std::min(s_hi, (lo - base) / step);
+  } else if (base < lo || base > hi) {
+    s_lo = 1.0;  // no s helps: mark infeasible
+    s_hi = 0.0;
+  }
+}
+
 // The joint limits over the task, the last resort (the hard constraints of Flacco et al. 2015
 // rank above every task): where the plant's acceleration under τ, predicted with τ̂_ext, would
 // take a joint past `override_fraction` of its velocity limit one horizon ahead (or within half
 // the position margin of its limit faster than it can brake, or leaves it there where a push
 // got it), that joint's acceleration is set to the bound (at most the acceleration limit of
-// deceleration) by the joint-space torque A Δq̈, which moves the end effector. The null-space
-// bounds keep every joint below velocity_fraction unless a push or a model error overwhelms
-// them, so this acts only then. Fills data.tau_override.
-void override_task(const Model& model, const JointLimitOptions& limits, ControllerData& data,
-                   const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a,
-                   const Eigen::VectorXd& h_plus_g) {
+// deceleration), which moves the end effector. The torque is the braked joints' own:
+// Δτ_K = [(A⁻¹)_KK]⁻¹ Δq̈_K with every other joint's torque unchanged, scaled as a whole to the
+// torque limits and rate of those motors. (As A Δq̈ it would ask
+// every motor for a share at once, and where the torque-rate clamp cut some shares and not
+// others, the rest accelerated the braked joint the wrong way: held/elbow_crush.yaml.) The
+// null-space bounds keep every joint below velocity_fraction unless a push or a model error
+// overwhelms them, so this acts only then. Fills data.tau_override.
+void override_task(const Model& model, const ControllerOptions& options, ControllerData& data,
+                   const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+                   double dt) {
+  const JointLimitOptions& limits = options.limits;
   data.tau_override.setZero();
   if (!(limits.override_fraction > 0.0)) return;
   data.accel_step = data.tau - h_plus_g + data.tau_external;
@@ -500,22 +519,40 @@ void override_task(const Model& model, const JointLimitOptions& limits, Controll
     }
   }
   if (!any) return;
-  data.tau_override.noalias() = a * data.accel_base;
-  data.tau += data.tau_override;
-}
-
-// Narrows [s_lo, s_hi] to the s with lo ≤ base + s·step ≤ hi.
-void narrow(double base, double step, double lo, double hi, double& s_lo, double& s_hi) {
-  if (step > 0.0) {
-    s_lo = std::max(s_lo, (lo - base) / step);
-    s_hi = std::min(s_hi, (hi - base) / step);
-  } else if (step < 0.0) {
-    s_lo = std::max(s_lo, (hi - base) / step);
-    s_hi = std::min(s_hi, (lo - base) / step);
-  } else if (base < lo || base > hi) {
-    s_lo = 1.0;  // no s helps: mark infeasible
-    s_hi = 0.0;
+  std::array<int, kMaxDof> braked{};
+  int k = 0;
+  for (int i = 0; i < model.nq(); ++i) {
+    if (data.accel_base[i] != 0.0) braked[k++] = i;
   }
+  JointMatrix inverse(k, k);  // (A⁻¹)_KK
+  JointVector target(k);
+  for (int c = 0; c < k; ++c) {
+    data.tau_step.setZero();
+    data.tau_step[braked[c]] = 1.0;
+    data.llt.solveInPlace(data.tau_step);  // column braked[c] of A⁻¹
+    for (int r = 0; r < k; ++r)
+      inverse(r, c) = data.tau_step[braked[r]];
+    target[c] = data.accel_base[braked[c]];
+  }
+  JointVector torques = inverse.ldlt().solve(target);
+  // Scaled as a whole to what these motors' torque limits and rate allow, so that the final clamp
+  // leaves it as it is: every braked joint then gets the same share of its Δq̈.
+  double lo = 0.0, hi = 1.0;
+  const double rate = options.limits.torque_rate * dt;
+  for (int c = 0; c < k; ++c) {
+    const int i = braked[c];
+    const double tau = data.tau[i], limit = options.torque_limits[i];
+    narrow(tau, torques[c], std::min(-limit, tau), std::max(limit, tau), lo, hi);
+    if (rate > 0.0) {
+      narrow(tau, torques[c], std::min(data.tau_previous[i] - rate, tau),
+             std::max(data.tau_previous[i] + rate, tau), lo, hi);
+    }
+  }
+  if (lo <= hi) torques *= hi;
+  data.tau_override.setZero();
+  for (int c = 0; c < k; ++c)
+    data.tau_override[braked[c]] = torques[c];
+  data.tau += data.tau_override;
 }
 
 // The task's torque beyond h + g scaled towards the largest s_T ∈ [0, 1] whose joint
@@ -551,7 +588,8 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
 // to their bounds in the least-squares sense is added as the torque A Z c, which moves no end
 // effector (J_P A⁻¹ A Z c = J_P Z c = 0). Reads data.accel_bound_lo/hi; fills data.tau_brake.
-void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::MatrixXd& a) {
+void brake_in_null_space(const Model& model, const JointLimitOptions& limits, ControllerData& data,
+                         const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a) {
   const JointMatrix& z = data.projector.joint_basis;
   const int k = static_cast<int>(z.cols());
   JointMatrix normal = JointMatrix::Zero(k, k);
@@ -571,6 +609,21 @@ void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::
   normal.diagonal().array() += 1e-12;  // a joint the null space cannot move asks for nothing
   const JointVector c = normal.ldlt().solve(rhs);
   data.accel_step.noalias() = z * c;  // the braking acceleration
+  // Scaled back so that it takes no joint past the speed it can still stop from (its velocity
+  // and position bounds one horizon ahead, not its acceleration bound): where the null space
+  // barely moves the braked joint, its least-squares brake would whip the others past their
+  // velocity limits. What the brake then leaves undone the override does.
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < model.nq(); ++i) {
+    double v_lo, v_hi;
+    speed_bounds(limits, i, data.dynamics.q[i], limits.velocity_fraction, limits.position_margin,
+                 v_lo, v_hi);
+    const double base = data.accel_base[i];
+    narrow(base, data.accel_step[i], std::min((v_lo - v[i]) / limits.horizon, base),
+           std::max((v_hi - v[i]) / limits.horizon, base), lo, hi);
+  }
+  if (!(lo <= hi)) return;
+  data.accel_step *= hi;
   data.tau_brake.noalias() = a * data.accel_step;
   data.tau_base += data.tau_brake;
   data.accel_base += data.accel_step;
@@ -579,11 +632,12 @@ void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::
 // The largest s ∈ [0, 1] for τ = tau_base + s·tau_step that keeps every joint's acceleration
 // bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them; 0 when
 // even then s = 0 breaks one (counted).
-double kinematic_scale(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
+double kinematic_scale(const Model& model, const JointLimitOptions& limits, ControllerData& data,
+                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
                        const Eigen::MatrixXd& a) {
   data.accel_base = data.tau_base - h_plus_g + data.tau_external;
   data.llt.solveInPlace(data.accel_base);
-  brake_in_null_space(model, data, a);
+  brake_in_null_space(model, limits, data, v, a);
   data.accel_step = data.tau_step;
   data.llt.solveInPlace(data.accel_step);
   double lo = 0.0, hi = 1.0;
@@ -695,7 +749,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     data.tau_step += data.tau_posture;
   }
   data.tau_base = data.tau_task + data.tau_damping;
-  data.limit_scale = kinematic_scale(model, data, h_plus_g, a);
+  data.limit_scale = kinematic_scale(model, options.limits, data, v, h_plus_g, a);
   data.tau_avoidance = data.limit_scale * data.tau_step;
   if (options.mode == AvoidanceMode::kFull) {
     data.tau_base += data.tau_avoidance_previous;
@@ -709,7 +763,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau = data.tau_base + data.rate_scale * data.tau_step;
   data.tau_avoidance = data.tau - data.tau_task - data.tau_damping - data.tau_brake;
   data.tau_avoidance_previous = data.tau_avoidance;
-  override_task(model, options.limits, data, v, a, h_plus_g);
+  override_task(model, options, data, v, h_plus_g, dt);
   clamp_torque(model, options, data, dt);
 }
 

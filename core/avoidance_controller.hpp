@@ -32,7 +32,9 @@
 // (external_torque_filter), so they brake against a push or a model error; where even so a
 // joint would pass override_fraction of its velocity limit, or come within half the position
 // margin of its limit (a push holding it there is pushed back), the joint limits override the
-// task in the joint space (the only term that moves the end effector, and only then). Under
+// task in the joint space, through the braked joints' own motors (the only term that moves the
+// end effector, and only then). The null-space brake is scaled back so that it takes no other
+// joint past its speed bounds. Under
 // strict priority, a task recovering from a push (its error beyond the clamp below) is scaled
 // down to the joint acceleration bounds, to no less than limits.recovery_share, so that its
 // return does not whip a joint past its velocity limit.

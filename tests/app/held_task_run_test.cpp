@@ -165,21 +165,17 @@ void ExpectVelocityReflex(const RunSummary& s) {
   EXPECT_EQ(s.reflex->limit, "velocity");
 }
 
-// A box pushing the wrist (link 7, which the null space cannot move) for seconds: the push
-// drives a self-motion the controller's model does not know of. With the external-torque
-// estimate the joint bounds see it and brake; without it (the bounds and the override then trust
-// the model alone) joint 1 runs past its velocity limit, or, overridden, into its position limit.
-// The task's recovery scaling is off here: the push leaves the end effector beyond the clamp, and
-// the scaled return alone would keep this run within the limits too.
+// A rock pressing into the forearm (link 5) for 0.7 s: the push drives a self-motion the
+// controller's model does not know of. With the external-torque estimate the joint bounds see it
+// and brake; without it (the bounds and the override then trust the model alone) joint 6 runs past
+// its velocity limit. (The arm reaches 0.86 of its limits with it, 1.23 without: in
+// sweeps/poses_and_links.yaml 25 and 19 runs of 200 break a limit without it, none with it.)
 TEST(ExternalTorque, TheBoundsBrakeAgainstAPushTheModelDoesNotKnow) {
-  Scenario scenario = held("wrist_push");
-  ExpectTouchedWithinTheLimits(scenario);
-  scenario.controller.limits.recovery_share = 1.0;
+  Scenario scenario = held("rock_push");
   ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.external_torque_filter = 0.0;
-  EXPECT_TRUE(run(scenario).reflex.has_value());
-  scenario.controller.limits.override_fraction = 0.0;
-  ExpectVelocityReflex(run(scenario));
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
+    ExpectVelocityReflex(run(scenario, mode));
 }
 
 // A cylinder driving into the elbow at 21 cm/s: the hit throws joint 3 past its velocity
@@ -189,6 +185,30 @@ TEST(Override, TheJointLimitsOverrideTheTaskWhenAHitOverwhelmsTheNullSpace) {
   ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.override_fraction = 0.0;
   ExpectVelocityReflex(run(scenario));
+}
+
+// A cylinder pushing 4-5 cm into link 4 for a second drives joints 1 and 6 to their velocity
+// bounds at once; the override brakes both while the torque-rate clamp binds. Through the braked
+// joints' own motors it keeps them (as A Δq̈ clamped joint by joint, joint 1 reached 1.05 of its
+// velocity limit in the projected run).
+TEST(Override, TheBrakeOfTwoJointsAtTheTorqueRateKeepsBoth) {
+  for (const RunSummary& s : ExpectTouchedWithinTheLimits(held("elbow_crush"))) {
+    EXPECT_GT(s.override_steps, 0);
+    EXPECT_GT(*s.max_joint_speed_ratio, 0.95);  // the push does take the arm to its bounds
+  }
+}
+
+// A box at the upper arm under safety priority: the arm yields and swings clear, and the null
+// space brakes the joints the task's return would take past their speed bounds. Scaled back to
+// what keeps the other joints' speed bounds, the brake keeps every limit; the whole least-squares
+// brake took joint 3 past its velocity limit (in sweeps/poses_and_links_safety.yaml, 4 and 2 runs
+// of 200 broke a limit without the scaling, none with it). The same holds for a sphere pushing
+// link 7 for six seconds into joint 1's position margin under strict priority.
+TEST(Brake, TheNullSpaceBrakeKeepsTheOtherJointsWithinTheirLimits) {
+  for (const RunSummary& s : ExpectClearWithinTheLimits(held("box_yield_brake")))
+    EXPECT_GT(s.task_yield_time_s, 0.0);
+  for (const RunSummary& s : ExpectTouchedWithinTheLimits(held("wrist_crush")))
+    EXPECT_EQ(s.limit_violation_steps, 0);
 }
 
 // A sphere driving 5-6 cm into links 1 and 2 (which no self-motion moves away) pushes the end

@@ -1,11 +1,15 @@
 // The held task at speed and within the limits (issue 14): the operational-space law is exact
 // with J̇_P q̇, null-space terms never reach the end effector, the joint-limit scale keeps the
-// bounds one step ahead, the override returns a joint pushed near its position limit, the torque
+// bounds one step ahead, the null-space brake takes no other joint past its speed bounds, the
+// override brakes through the braked joints' own motors and returns a joint pushed near its
+// position limit, the torque
 // rate stays within its limit, and safety priority yields smoothly.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "core/avoidance_controller.hpp"
@@ -250,6 +254,146 @@ TEST_F(HeldTask, OverrideReturnsAJointPushedNearItsPositionLimit) {
     EXPECT_NEAR(accel[c.joint], c.returned, 1e-6);
     if (c.returned == 0.0) EXPECT_EQ(data.tau_override.norm(), 0.0);
   }
+}
+
+// The speeds joint i may have at q (DESIGN.md §10): `fraction` of its velocity limit and the
+// speed it can still stop from before `margin` from its position limits, braking at half the
+// allowed deceleration.
+void speed_bounds(const JointLimitOptions& limits, int i, double q, double fraction, double margin,
+                  double& lo, double& hi) {
+  const double braking = 0.5 * limits.acceleration_fraction * limits.acceleration[i];
+  hi = std::min(fraction * limits.velocity[i],
+                std::sqrt(2.0 * braking * std::max(0.0, limits.upper[i] - margin - q)));
+  lo = std::max(-fraction * limits.velocity[i],
+                -std::sqrt(2.0 * braking * std::max(0.0, q - limits.lower[i] - margin)));
+}
+
+// The null-space brake of a joint coasting into its position limit takes no other joint past the
+// speed it can still stop from: at random poses, joint 1 (or 4) moving in a self-motion towards
+// its lower limit faster than it can stop before the margin, every joint whose speed one horizon
+// ahead kept its bounds without the brake keeps them with it. Where the null space barely moves
+// the braked joint, the least-squares brake alone asked the others for several times their limits
+// (held/wrist_crush.yaml: joints 2, 5 and 6 at 50-70 rad/s², joint 2 then past its velocity limit).
+TEST_F(HeldTask, NullSpaceBrakeKeepsTheOtherJointsSpeedBounds) {
+  use_panda_limits();
+  options.limits.torque_rate = 0.0;
+  options.limits.external_torque_filter = 0.0;
+  options.limits.override_fraction = 0.0;  // the brake alone
+  const double margin = options.limits.position_margin, horizon = options.limits.horizon;
+  int braked = 0, held_back = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int joint = trial % 2 == 0 ? 0 : 3;
+    Eigen::VectorXd q = test::random_configuration(rng, model.lower_limits(), model.upper_limits());
+    q = q.array()
+            .max(model.lower_limits().array() + 0.3)
+            .min(model.upper_limits().array() - 0.3)
+            .matrix();
+    q[joint] = model.lower_limits()[joint] + margin + 0.01;
+    hold_current_pose(model, ee, data, q);
+    compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {}, 1e-3);
+    Eigen::VectorXd v = data.projector.joint_basis.col(0);
+    if (!(std::abs(v[joint]) > 1e-3)) continue;
+    v *= -0.6 / v[joint];  // 0.6 rad/s towards the lower limit: more than it can stop from
+    if ((v.cwiseAbs().array() > 0.8 * model.velocity_limits().array()).any()) continue;
+    compute_control(model, ee, options, data, q, v, {}, 1e-3);
+    if (data.tau_brake.norm() == 0.0) continue;
+    ++braked;
+    Data d(model);
+    forward_kinematics(model, d, q);
+    const Eigen::MatrixXd a = compute_mass_matrix(model, d);
+    const Eigen::VectorXd accel = a.llt().solve(data.tau - compute_nonlinear_effects(model, d, v));
+    const Eigen::VectorXd brake = a.llt().solve(data.tau_brake);
+    bool at_bound = false;
+    for (int i = 0; i < 7; ++i) {
+      double lo, hi;
+      speed_bounds(options.limits, i, q[i], options.limits.velocity_fraction, margin, lo, hi);
+      const double before = v[i] + horizon * (accel[i] - brake[i]);
+      if (before < lo || before > hi) continue;  // a joint the brake is for
+      const double after = v[i] + horizon * accel[i];
+      const double tolerance = 1e-9 * (1.0 + std::abs(after));
+      EXPECT_GE(after, lo - tolerance) << "joint " << i + 1 << " trial " << trial;
+      EXPECT_LE(after, hi + tolerance) << "joint " << i + 1 << " trial " << trial;
+      if (std::abs(after - lo) < tolerance || std::abs(after - hi) < tolerance) at_bound = true;
+    }
+    if (at_bound) ++held_back;
+  }
+  // The test exercised the brake, and the cases where the whole brake would have taken another
+  // joint past its bounds (it is then held at that bound).
+  EXPECT_GT(braked, 100);
+  EXPECT_GT(held_back, 10);
+}
+
+// The override brakes through the braked joints' own motors, scaled as a whole to their torque
+// rate: at random poses with joints 1 and 6 past the override's share of their velocity limits
+// and the torque-rate clamp binding (the last torque is this tick's without the override), the
+// torque of every joint the override does not brake is unchanged and every braked joint gets the
+// same share of its Δq̈, towards its bound. As A Δq̈ clamped joint by joint, a braked joint could be
+// driven away from its bound (held/elbow_crush.yaml: joint 1 past its velocity limit).
+TEST_F(HeldTask, OverrideBrakesThroughTheBrakedJointsOwnMotors) {
+  use_panda_limits();
+  options.limits.external_torque_filter = 0.0;
+  // The override alone: the null-space bounds at the limits, no damping of the joint speeds
+  // (the task's or the null space's) that would brake them first.
+  options.limits.velocity_fraction = 1.0;
+  options.kd_position = options.kd_orientation = 0.0;
+  options.null_damping = options.null_inertia_damping = 0.0;
+  const double dt = 1e-3, fraction = options.limits.override_fraction;
+  const double horizon = options.limits.horizon;
+  int overridden = 0, clamped = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::VectorXd q = test::random_configuration(rng, model.lower_limits(), model.upper_limits());
+    q = q.array()
+            .max(model.lower_limits().array() + 0.3)
+            .min(model.upper_limits().array() - 0.3)
+            .matrix();
+    Eigen::VectorXd v = random_velocity(0.3);
+    v[0] = 0.995 * model.velocity_limits()[0];
+    v[5] = -0.995 * model.velocity_limits()[5];
+    hold_current_pose(model, ee, data, q);
+    // This tick's torque without the override, as the last torque: the override's is all that
+    // changes, and the rate clamp allows 0.99 N·m of it per joint.
+    ControllerOptions without = options;
+    without.limits.override_fraction = 0.0;
+    without.limits.torque_rate = 0.0;
+    compute_control(model, ee, without, data, q, v, {}, dt);
+    const Eigen::VectorXd tau_without = data.tau;
+    data.tau_previous = tau_without;
+    compute_control(model, ee, options, data, q, v, {}, dt);
+    const Eigen::VectorXd change = data.tau - tau_without;
+    Data d(model);
+    forward_kinematics(model, d, q);
+    const Eigen::MatrixXd a = compute_mass_matrix(model, d);
+    const Eigen::VectorXd h = compute_nonlinear_effects(model, d, v);
+    const Eigen::VectorXd accel_without = a.llt().solve(tau_without - h);
+    const Eigen::VectorXd accel = a.llt().solve(data.tau - h);
+    // Each joint's Δq̈ to the override's bound one horizon ahead (0 where it keeps it).
+    Eigen::VectorXd wanted = Eigen::VectorXd::Zero(7);
+    for (int i = 0; i < 7; ++i) {
+      double lo, hi;
+      speed_bounds(options.limits, i, q[i], fraction, 0.5 * options.limits.position_margin, lo, hi);
+      const double a_max = options.limits.acceleration[i];
+      const double upper = std::max((hi - v[i]) / horizon, -a_max) - accel_without[i];
+      const double lower = std::min((lo - v[i]) / horizon, a_max) - accel_without[i];
+      wanted[i] = upper < 0.0 ? upper : (lower > 0.0 ? lower : 0.0);
+    }
+    if (!(wanted[0] < 0.0 && wanted[5] > 0.0)) continue;  // the override not needed by both
+    ++overridden;
+    const double share = (accel[0] - accel_without[0]) / wanted[0];
+    EXPECT_GT(share, 0.0) << "trial " << trial;
+    EXPECT_LE(share, 1.0 + 1e-9) << "trial " << trial;
+    for (int i = 0; i < 7; ++i) {
+      if (wanted[i] == 0.0) {
+        EXPECT_NEAR(change[i], 0.0, 1e-9) << "joint " << i + 1 << " trial " << trial;
+      } else {
+        EXPECT_NEAR(accel[i] - accel_without[i], share * wanted[i], 1e-6 * std::abs(wanted[i]))
+            << "joint " << i + 1 << " trial " << trial;
+      }
+    }
+    EXPECT_LE(change.cwiseAbs().maxCoeff(), options.limits.torque_rate * dt + 1e-9);
+    if (share < 1.0 - 1e-9) ++clamped;
+  }
+  EXPECT_GT(overridden, 150);
+  EXPECT_GT(clamped, 50);  // the rate bound the override
 }
 
 // The commanded torque never changes by more than the rate times dt, from the torque at rest.
