@@ -587,7 +587,8 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
 // joint outside its acceleration bounds (a joint coasting towards a velocity or position
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
 // to their bounds in the least-squares sense is added as the torque A Z c, which moves no end
-// effector (J_P A⁻¹ A Z c = J_P Z c = 0). Reads data.accel_bound_lo/hi; fills data.tau_brake.
+// effector (J_P A⁻¹ A Z c = J_P Z c = 0), scaled back so that no other joint is taken past its
+// speed bounds (below). Reads data.accel_bound_lo/hi; fills data.tau_brake.
 void brake_in_null_space(const Model& model, const JointLimitOptions& limits, ControllerData& data,
                          const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a) {
   const JointMatrix& z = data.projector.joint_basis;

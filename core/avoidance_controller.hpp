@@ -108,8 +108,9 @@ struct JointLimitOptions {
   /// FCI's tau_ext_hat_filtered); 0: the bounds trust the controller's model alone.
   double external_torque_filter = 0.005;
   /// Fraction of the velocity limit beyond which the joint limits override the task (in the
-  /// joint space, moving the end effector); 0: off. Above velocity_fraction, so that it acts
-  /// only where a push or a model error overwhelms the null-space bounds.
+  /// joint space, through the braked joints' own motors, moving the end effector); 0: off.
+  /// Above velocity_fraction, so that it acts only where a push or a model error overwhelms the
+  /// null-space bounds.
   double override_fraction = 0.97;
   /// Strict priority, while the task recovers from a push (its error beyond max_position_error
   /// or max_orientation_error): its torque beyond h + g is scaled down as far as the joint
