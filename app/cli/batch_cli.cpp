@@ -10,6 +10,7 @@
 #include "app/cli/inspect.hpp"  // UsageError
 #include "app/cli/slurm_script.hpp"
 #include "app/files/expect.hpp"
+#include "app/files/scenario_overrides.hpp"
 #include "app/files/sweep.hpp"
 #include "app/report/sweep_stats.hpp"
 #include "app/sim/batch.hpp"
@@ -85,6 +86,9 @@ BatchCommands::BatchCommands(CLI::App& cli) {
                      "paired.csv, report.md, batch.json, NAME/MODE/summary.json");
   sweep_->add_option("--shard", shard_, shard_help)->capture_default_str();
   sweep_->add_flag("--timeseries", timeseries_, "Also write every run's timeseries.csv");
+  sweep_->add_option("--set", sweep_sets_,
+                     "Override a key of the base scenario before it is checked, as run --set "
+                     "does: KEY=VALUE (repeatable); the sweep's own parameters still set theirs");
   add_slurm_options(sweep_);
 
   merge_ = cli.add_subcommand(
@@ -172,11 +176,18 @@ int BatchCommands::run_batch_command() const {
 }
 
 int BatchCommands::run_sweep_command() const {
-  const Sweep sweep = load_sweep(sweep_file_);
+  std::vector<ScenarioOverride> overrides;
+  for (const std::string& set : sweep_sets_)
+    overrides.push_back(parse_override(set));
+  const Sweep sweep = load_sweep(sweep_file_, overrides);
   const fs::path out = out_.empty() ? fs::path("out") / sweep.name : fs::path(out_);
   if (slurm_ > 0) {
     std::vector<std::string> command{"sweep", sweep_file_};
     if (timeseries_) command.push_back("--timeseries");
+    for (const std::string& set : sweep_sets_) {
+      command.push_back("--set");
+      command.push_back(set);
+    }
     return write_slurm_job(sweep.name, command, out);
   }
   BatchOptions options = batch_options(jobs_, shard_, out);

@@ -36,6 +36,7 @@ class BatchCommands {
   CLI::App* check_ = nullptr;
   std::vector<std::string> files_;
   std::string sweep_file_;
+  std::vector<std::string> sweep_sets_;  ///< sweep --set KEY=VALUE, on the base scenario
   std::vector<std::string> merge_dirs_;
   std::vector<std::string> check_files_;
   std::string modes_;

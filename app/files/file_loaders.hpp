@@ -49,6 +49,11 @@ Scenario load_scenario(const std::filesystem::path& path, const FileLoaders& fil
 Sweep parse_sweep(const std::string& content, const std::filesystem::path& path,
                   const FileLoaders& files);
 
+struct ScenarioOverride;
+/// parse_sweep with `base_overrides` applied to the base scenario (load_sweep's overload).
+Sweep parse_sweep(const std::string& content, const std::filesystem::path& path,
+                  const FileLoaders& files, const std::vector<ScenarioOverride>& base_overrides);
+
 /// sweep_variant, loading a changed obstacle mesh through `files`.
 Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index,
                        const FileLoaders& files);

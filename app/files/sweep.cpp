@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "app/files/file_loaders.hpp"
+#include "app/files/scenario_overrides.hpp"
 #include "app/files/yaml_reader.hpp"
 #include "app/report/json_util.hpp"
 #include "collision/convex_hull.hpp"
@@ -589,14 +590,24 @@ Sweep load_sweep(const fs::path& path) {
   return parse_sweep(yaml::read_small_file(path, "sweep", kMaxSweepBytes), path, FileLoaders{});
 }
 
+Sweep load_sweep(const fs::path& path, const std::vector<ScenarioOverride>& base_overrides) {
+  return parse_sweep(yaml::read_small_file(path, "sweep", kMaxSweepBytes), path, FileLoaders{},
+                     base_overrides);
+}
+
 Sweep parse_sweep(const std::string& content, const fs::path& path, const FileLoaders& files) {
+  return parse_sweep(content, path, files, {});
+}
+
+Sweep parse_sweep(const std::string& content, const fs::path& path, const FileLoaders& files,
+                  const std::vector<ScenarioOverride>& base_overrides) {
   const std::string file = path.string();
   const YAML::Node root = yaml::parse_document(content, file, kMaxDepth);
   const fs::path base_dir = fs::absolute(path).parent_path();
 
   Sweep sweep;
   sweep.file = file;
-  sweep.content_hash = yaml::fnv1a_hex(content);
+  sweep.content_hash = yaml::fnv1a_hex(content + overrides_text(base_overrides));
   MapReader top(file, root, "");
   sweep.name = top.text("name", path.stem().string());
   if (sweep.name.empty()) top.fail_at_key("name", "expected a non-empty name");
@@ -607,7 +618,7 @@ Sweep parse_sweep(const std::string& content, const fs::path& path, const FileLo
   // holds it, and the same sweep run from clones at different paths gives the same bytes.
   const std::string base_file = resolve(path.parent_path(), top.text("scenario", "")).string();
   try {
-    sweep.base = load_scenario(base_file, files);
+    sweep.base = load_scenario(base_file, base_overrides, files);
   } catch (const ScenarioError& e) {
     top.fail_at_key("scenario", e.what());
   }

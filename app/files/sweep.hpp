@@ -95,6 +95,13 @@ struct Sweep {
 /// of a random interval) is checked as the scenario reader would check it. Throws ScenarioError.
 Sweep load_sweep(const std::filesystem::path& file);
 
+struct ScenarioOverride;
+/// load_sweep with `base_overrides` applied to the base scenario's document before it is read
+/// (`nsq sweep --set KEY=VALUE`): every variant starts from the overridden base, and the sweep's
+/// own parameters and `priority:` still set what they set. The sweep's content hash covers them.
+Sweep load_sweep(const std::filesystem::path& file,
+                 const std::vector<ScenarioOverride>& base_overrides);
+
 /// The variants' parameter values: one SweepValue per range, in range order. A grid varies the
 /// last range fastest. A random sample draws each range from its own std::mt19937_64, seeded
 /// through std::seed_seq with `seed` and the parameter (so adding a range leaves the others'

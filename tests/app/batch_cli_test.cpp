@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -200,6 +201,68 @@ TEST_F(BatchCli, SweepWritesStatisticsAndItsShardsMerge) {
        {"summary.csv", "batch.json", "aggregate.csv", "paired.csv", "report.md"}) {
     EXPECT_EQ(read(dir_ / "m" / file), read(dir_ / "full" / file)) << file;
   }
+}
+
+// `sweep --set`: the base scenario's keys overridden before it is checked, for every variant
+// (the sweep's own parameters still set theirs), in the rows' scenario hash; a bad value is the
+// usual FILE:LINE: key: expected error with exit 2 and no output; --slurm passes it on.
+TEST_F(BatchCli, SweepSetOverridesTheBaseScenario) {
+  std::ofstream(dir_ / "base.yaml")
+      << "name: base\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
+         "1.5707963267948966, 0.7853981633974483]\n"
+         "simulation: {duration: 0.4}\nobstacles:\n  - mesh: "
+      << test::source_path("assets/obstacles/sphere.obj") << "\n";
+  std::ofstream(dir_ / "sweep.yaml")
+      << "name: small\nscenario: base.yaml\nmodes: [projected]\n"
+         "approach: {target: [-0.1026, -0.1292, 0.6148], distance: 0.2, start: 0}\n"
+         "parameters:\n  speed: [0.1, 0.2]\n";
+  const std::string sweep = (dir_ / "sweep.yaml").string();
+  // The column of `name` in summary.csv, one value per row.
+  const auto column = [](const std::string& csv, const std::string& name) {
+    std::istringstream in(csv);
+    std::string line, cell;
+    std::getline(in, line);
+    std::istringstream header(line);
+    int index = -1;
+    for (int i = 0; std::getline(header, cell, ','); ++i) {
+      if (cell == name) index = i;
+    }
+    std::vector<std::string> values;
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      for (int i = 0; std::getline(row, cell, ','); ++i) {
+        if (i == index) values.push_back(cell);
+      }
+    }
+    return values;
+  };
+  ASSERT_EQ(run_nsq("sweep " + sweep + " --jobs 2 --out " + (dir_ / "plain").string()).status, 0);
+  const auto set = run_nsq("sweep " + sweep + " --jobs 2 --set simulation.duration=0.25 " +
+                           "--set avoidance.rho0=0.1 --out " + (dir_ / "set").string());
+  ASSERT_EQ(set.status, 0) << set.output;
+  const std::string plain = read(dir_ / "plain" / "summary.csv");
+  const std::string overridden = read(dir_ / "set" / "summary.csv");
+  EXPECT_EQ(column(plain, "duration_s"), (std::vector<std::string>{"0.4", "0.4"}));
+  EXPECT_EQ(column(overridden, "duration_s"), (std::vector<std::string>{"0.25", "0.25"}));
+  EXPECT_EQ(column(overridden, "parameters.rho0"), (std::vector<std::string>{"0.1", "0.1"}));
+  EXPECT_EQ(column(overridden, "sweep.speed"), column(plain, "sweep.speed"));
+  EXPECT_NE(column(overridden, "scenario_hash"), column(plain, "scenario_hash"));
+
+  const auto bad =
+      run_nsq("sweep " + sweep + " --set avoidance.rho0=-1 --out " + (dir_ / "bad").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("sweep.yaml:2: scenario: "), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("avoidance.rho0: expected"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  const auto malformed = run_nsq("sweep " + sweep + " --set rho0 --out " + (dir_ / "bad").string());
+  EXPECT_EQ(malformed.status, 2) << malformed.output;
+  EXPECT_NE(malformed.output.find("expected KEY=VALUE"), std::string::npos) << malformed.output;
+
+  const auto slurm = run_nsq("sweep " + sweep + " --set simulation.duration=0.25 --slurm 2 --out " +
+                             (dir_ / "job").string());
+  ASSERT_EQ(slurm.status, 0) << slurm.output;
+  EXPECT_NE(read(dir_ / "job" / "slurm.sh").find("--set simulation.duration=0.25"),
+            std::string::npos);
 }
 
 // The same sweep and batch in two clones at different paths, each run from its clone's root:
