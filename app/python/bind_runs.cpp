@@ -209,12 +209,14 @@ auto run_interruptible(Work&& work) {
   return future.get();
 }
 
-py::list sweep(const std::string& file, int jobs, const py::object& out) {
+py::list sweep(const std::string& file, int jobs, const py::object& out,
+               const py::object& overrides) {
   if (jobs < 1) throw py::value_error("jobs: expected at least 1");
   const fs::path dir = out.is_none() ? fs::path() : fs::path(out.cast<std::string>());
+  const std::vector<app::ScenarioOverride> list = overrides_from(overrides);
   const app::Sweep sweep = load_file(file, [&] {
     py::gil_scoped_release release;
-    return app::load_sweep(file);
+    return app::load_sweep(file, list);
   });
   std::vector<app::BatchItem> items;
   std::vector<app::BatchRun> runs;
@@ -349,10 +351,12 @@ void bind_runs(py::module_& m) {
         "Runs the scenario in each of `modes` (default: its avoidance.modes) as `nsq compare`\n"
         "does: a dict mode -> RunResult. With `out`: OUT/MODE/... and OUT/comparison.json.");
   m.def("sweep", &sweep, py::arg("path"), py::arg("jobs") = 1, py::arg("out") = py::none(),
+        py::arg("overrides") = py::none(),
         "Runs the sweep file `path` on `jobs` threads as `nsq sweep` does: a list of dicts, one\n"
         "per run in summary.csv's order, with name, mode, status ('ok', 'failed', ...), error,\n"
         "parameters (the sweep.KEY cells) and summary (dict, or None). With `out`: each run's\n"
-        "summary.json, summary.csv and batch.json (the statistics are `nsq sweep`'s).");
+        "summary.json, summary.csv and batch.json (the statistics are `nsq sweep`'s).\n"
+        "`overrides`: a dict {KEY: value} set on the base scenario, as `nsq sweep --set`.");
 }
 
 }  // namespace nsq::python

@@ -149,6 +149,22 @@ def test_sweep_equals_nsq_sweep(tmp_path):
         assert row["parameters"]["sweep.azimuth_deg"] == cli["sweep.azimuth_deg"]
 
 
+def test_sweep_overrides_equal_nsq_sweep_set(tmp_path):
+    """nsq.sweep(path, overrides=...) equals `nsq sweep --set` on the same keys, byte for byte."""
+    sweep = source("tests", "cluster", "cluster_sweep.yaml")
+    nsq_cli("sweep", sweep, "--jobs", "1", "--set", "simulation.duration=0.3",
+            "--set", "avoidance.rho0=0.12", "--out", str(tmp_path / "cli"))
+    rows = nsq.sweep(sweep, jobs=2, out=str(tmp_path / "py"),
+                     overrides={"simulation.duration": 0.3, "avoidance.rho0": 0.12})
+    assert all(r["summary"]["duration_s"] == 0.3 for r in rows)
+    assert all(r["summary"]["parameters"]["rho0"] == 0.12 for r in rows)
+    for name in ("summary.csv", "batch.json"):
+        with open(tmp_path / "cli" / name, "rb") as a, open(tmp_path / "py" / name, "rb") as b:
+            assert a.read() == b.read(), name
+    with pytest.raises(ValueError, match="avoidance.rho0: expected"):
+        nsq.sweep(sweep, overrides={"avoidance.rho0": -1.0})
+
+
 def test_threads_run_in_parallel_and_give_the_same_results():
     """Two runs in two threads equal the same runs one after the other, bit for bit; both
     threads are inside a run at the same time (the GIL is released)."""
