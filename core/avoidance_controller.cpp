@@ -485,11 +485,11 @@ void narrow(double base, double step, double lo, double hi, double& s_lo, double
 // got it), that joint's acceleration is set to the bound (at most the acceleration limit of
 // deceleration), which moves the end effector. The torque is the braked joints' own:
 // Δτ_K = [(A⁻¹)_KK]⁻¹ Δq̈_K with every other joint's torque unchanged, scaled as a whole to the
-// torque limits and rate of those motors. (As A Δq̈ it would ask
-// every motor for a share at once, and where the torque-rate clamp cut some shares and not
-// others, the rest accelerated the braked joint the wrong way: held/elbow_crush.yaml.) The
-// null-space bounds keep every joint below velocity_fraction unless a push or a model error
-// overwhelms them, so this acts only then. Fills data.tau_override.
+// torque limits and rate of those motors. (As A Δq̈ it would ask every motor for a share at
+// once, and where the torque-rate clamp cut some shares and not others, the rest accelerated
+// the braked joint the wrong way: held/elbow_crush.yaml.) The null-space bounds keep every
+// joint below velocity_fraction unless a push or a model error overwhelms them, so this acts
+// only then. Fills data.tau_override.
 void override_task(const Model& model, const ControllerOptions& options, ControllerData& data,
                    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
                    double dt) {

@@ -34,10 +34,9 @@
 // margin of its limit (a push holding it there is pushed back), the joint limits override the
 // task in the joint space, through the braked joints' own motors (the only term that moves the
 // end effector, and only then). The null-space brake is scaled back so that it takes no other
-// joint past its speed bounds. Under
-// strict priority, a task recovering from a push (its error beyond the clamp below) is scaled
-// down to the joint acceleration bounds, to no less than limits.recovery_share, so that its
-// return does not whip a joint past its velocity limit.
+// joint past its speed bounds. Under strict priority, a task recovering from a push (its error
+// beyond the clamp below) is scaled down to the joint acceleration bounds, to no less than
+// limits.recovery_share, so that its return does not whip a joint past its velocity limit.
 //
 // `safety` priority (Priority): a pair's activation λ rises smoothly (C¹) from 0 to 1 over the
 // transition width below avoidance.critical_distance, measured on the distance the link would
