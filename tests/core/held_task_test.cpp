@@ -2,8 +2,7 @@
 // with J̇_P q̇, null-space terms never reach the end effector, the joint-limit scale keeps the
 // bounds one step ahead, the null-space brake takes no other joint past its speed bounds, the
 // override brakes through the braked joints' own motors and returns a joint pushed near its
-// position limit, the torque
-// rate stays within its limit, and safety priority yields smoothly.
+// position limit, the torque rate stays within its limit, and safety priority yields smoothly.
 
 #include <gtest/gtest.h>
 
