@@ -214,7 +214,7 @@ std::string TimeSeries::header(const core::Model& model, const collision::Scene&
     header += ",tau" + std::to_string(i + 1);
   for (int i = 0; i < n; ++i)
     header += ",tau_avoid" + std::to_string(i + 1);
-  header += ",contacts,saturated";
+  header += ",contacts,saturated,limit_scale,rate_scale,activation,brake,override";
   if (tracking) {
     header +=
         ",target_pos,task_pos,task_err,task_x,task_y,task_z,task_raw_fx,task_raw_fy,"
@@ -264,6 +264,11 @@ void TimeSeries::append(double t, const ClosedLoop& loop, const core::LinkAvoida
     put(row_, control.tau_avoidance[i]);
   put(row_, static_cast<int>(loop.contacts().size()));
   put(row_, control.saturated ? 1 : 0);
+  put(row_, control.limit_scale);
+  put(row_, control.rate_scale);
+  put(row_, control.activation);
+  put(row_, control.tau_brake.cwiseAbs().maxCoeff());
+  put(row_, control.tau_override.cwiseAbs().maxCoeff());
   if (tracking_) append_tracking(control.tracking);
   row_ += "\n";
   csv_ += row_;

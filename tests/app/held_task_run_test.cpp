@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -209,6 +210,35 @@ TEST(Brake, TheNullSpaceBrakeKeepsTheOtherJointsWithinTheirLimits) {
     EXPECT_GT(s.task_yield_time_s, 0.0);
   for (const RunSummary& s : ExpectTouchedWithinTheLimits(held("wrist_crush")))
     EXPECT_EQ(s.limit_violation_steps, 0);
+}
+
+// The time series shows the limit mechanisms at work, tick by tick (log_rate = 1/dt): the
+// override's torque is non-zero in exactly the ticks summary.json counts as override_steps, the
+// null-space brake acts, the shares s and r stay in [0, 1], and λ is 0 under strict priority
+// and rises to 1 where safety priority yields.
+TEST(TimeSeries, ShowsTheLimitMechanismsActing) {
+  Scenario crush = held("elbow_crush");
+  crush.simulation.log_rate = 1.0 / crush.simulation.dt;
+  const std::string csv = series(crush, "trace_crush");
+  const RunSummary summary = run(crush);
+  const std::vector<double> overridden = column(csv, "override"), braked = column(csv, "brake");
+  ASSERT_EQ(overridden.size(), static_cast<size_t>(summary.steps));
+  EXPECT_EQ(std::count_if(overridden.begin(), overridden.end(), [](double x) { return x > 0.0; }),
+            summary.override_steps);
+  EXPECT_GT(*std::max_element(braked.begin(), braked.end()), 0.0);
+  for (const char* share : {"limit_scale", "rate_scale"}) {
+    for (double x : column(csv, share)) {
+      ASSERT_GE(x, 0.0) << share;
+      ASSERT_LE(x, 1.0) << share;
+    }
+  }
+  const std::vector<double> strict = column(csv, "activation");
+  EXPECT_EQ(*std::max_element(strict.begin(), strict.end()), 0.0);
+
+  const std::vector<double> safety =
+      column(series(held("box_yield_brake"), "trace_yield"), "activation");
+  EXPECT_EQ(*std::max_element(safety.begin(), safety.end()), 1.0);
+  EXPECT_GE(*std::min_element(safety.begin(), safety.end()), 0.0);
 }
 
 // A sphere driving 5-6 cm into links 1 and 2 (which no self-motion moves away) pushes the end
