@@ -154,8 +154,9 @@ ControllerData::ControllerData(const Model& model)
   mass_previous = Eigen::MatrixXd::Zero(n, n);
   j_n = Eigen::RowVectorXd::Zero(n);
   j_critical = Eigen::RowVectorXd::Zero(n);
-  for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
-                             &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
+  for (Eigen::VectorXd* v :
+       {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake, &accel_base,
+        &accel_step, &accel_bound_lo, &accel_bound_hi, &speed_bound_lo, &speed_bound_hi})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
   active_previous.reserve(active.capacity());
@@ -413,29 +414,33 @@ void speed_bounds(const JointLimitOptions& limits, int i, double q, double fract
 }
 
 // The per-joint acceleration bounds of the limits one horizon ahead (Flacco et al. 2015, §III),
-// as [lo, hi]; a joint without limits gets ±inf.
+// as [lo, hi], and their velocity and position part alone, [speed_lo, speed_hi] (the
+// accelerations that reach the speed bounds); a joint without limits gets ±inf.
 void acceleration_bounds(const JointLimitOptions& limits, int i, double q, double v, double& lo,
-                         double& hi) {
+                         double& hi, double& speed_lo, double& speed_hi) {
+  double v_lo, v_hi;
+  speed_bounds(limits, i, q, limits.velocity_fraction, limits.position_margin, v_lo, v_hi);
+  const double t = limits.horizon;
+  speed_hi = std::isfinite(v_hi) ? (v_hi - v) / t : std::numeric_limits<double>::infinity();
+  speed_lo = std::isfinite(v_lo) ? (v_lo - v) / t : -std::numeric_limits<double>::infinity();
   lo = -std::numeric_limits<double>::infinity();
   hi = std::numeric_limits<double>::infinity();
   if (limits.acceleration.size() > i) {
     hi = limits.acceleration_fraction * limits.acceleration[i];
     lo = -hi;
   }
-  double v_lo, v_hi;
-  speed_bounds(limits, i, q, limits.velocity_fraction, limits.position_margin, v_lo, v_hi);
-  const double t = limits.horizon;
-  if (std::isfinite(v_hi)) hi = std::min(hi, (v_hi - v) / t);
-  if (std::isfinite(v_lo)) lo = std::max(lo, (v_lo - v) / t);
+  hi = std::min(hi, speed_hi);
+  lo = std::max(lo, speed_lo);
 }
 
-// Every joint's acceleration bounds at (q, q̇) into data.accel_bound_lo/hi, once per tick: the
-// task scaling, the null-space braking and the limit scale all keep them.
+// Every joint's acceleration bounds at (q, q̇) into data.accel_bound_lo/hi and their speed part
+// into data.speed_bound_lo/hi, once per tick: the task scaling, the null-space braking and the
+// limit scale all keep them.
 void joint_acceleration_bounds(const Model& model, const JointLimitOptions& limits,
                                ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
   for (int i = 0; i < model.nq(); ++i) {
     acceleration_bounds(limits, i, data.dynamics.q[i], v[i], data.accel_bound_lo[i],
-                        data.accel_bound_hi[i]);
+                        data.accel_bound_hi[i], data.speed_bound_lo[i], data.speed_bound_hi[i]);
   }
 }
 
@@ -476,6 +481,11 @@ void narrow(double base, double step, double lo, double hi, double& s_lo, double
     s_lo = 1.0;  // no s helps: mark infeasible
     s_hi = 0.0;
   }
+}
+
+// narrow, where a base already outside [lo, hi] may stay where it is but go no farther.
+void narrow_no_worse(double base, double step, double lo, double hi, double& s_lo, double& s_hi) {
+  narrow(base, step, std::min(lo, base), std::max(hi, base), s_lo, s_hi);
 }
 
 // The joint limits over the task, the last resort (the hard constraints of Flacco et al. 2015
@@ -542,10 +552,10 @@ void override_task(const Model& model, const ControllerOptions& options, Control
   for (int c = 0; c < k; ++c) {
     const int i = braked[c];
     const double tau = data.tau[i], limit = options.torque_limits[i];
-    narrow(tau, torques[c], std::min(-limit, tau), std::max(limit, tau), lo, hi);
+    narrow_no_worse(tau, torques[c], -limit, limit, lo, hi);
     if (rate > 0.0) {
-      narrow(tau, torques[c], std::min(data.tau_previous[i] - rate, tau),
-             std::max(data.tau_previous[i] + rate, tau), lo, hi);
+      narrow_no_worse(tau, torques[c], data.tau_previous[i] - rate, data.tau_previous[i] + rate, lo,
+                      hi);
     }
   }
   if (lo <= hi) torques *= hi;
@@ -574,9 +584,8 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
   data.llt.solveInPlace(data.accel_base);
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < model.nq(); ++i) {
-    const double base = data.accel_base[i];
-    narrow(base, data.accel_step[i], std::min(data.accel_bound_lo[i], base),
-           std::max(data.accel_bound_hi[i], base), lo, hi);
+    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i],
+                    data.accel_bound_hi[i], lo, hi);
   }
   const double share = std::max(floor, hi);  // s = 0 keeps every bound
   const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
@@ -588,9 +597,8 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
 // to their bounds in the least-squares sense is added as the torque A Z c, which moves no end
 // effector (J_P A⁻¹ A Z c = J_P Z c = 0), scaled back so that no other joint is taken past its
-// speed bounds (below). Reads data.accel_bound_lo/hi; fills data.tau_brake.
-void brake_in_null_space(const Model& model, const JointLimitOptions& limits, ControllerData& data,
-                         const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::MatrixXd& a) {
+// speed bounds (below). Reads data.accel_bound_lo/hi and speed_bound_lo/hi; fills data.tau_brake.
+void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::MatrixXd& a) {
   const JointMatrix& z = data.projector.joint_basis;
   const int k = static_cast<int>(z.cols());
   JointMatrix normal = JointMatrix::Zero(k, k);
@@ -616,12 +624,8 @@ void brake_in_null_space(const Model& model, const JointLimitOptions& limits, Co
   // velocity limits. What the brake then leaves undone the override does.
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < model.nq(); ++i) {
-    double v_lo, v_hi;
-    speed_bounds(limits, i, data.dynamics.q[i], limits.velocity_fraction, limits.position_margin,
-                 v_lo, v_hi);
-    const double base = data.accel_base[i];
-    narrow(base, data.accel_step[i], std::min((v_lo - v[i]) / limits.horizon, base),
-           std::max((v_hi - v[i]) / limits.horizon, base), lo, hi);
+    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.speed_bound_lo[i],
+                    data.speed_bound_hi[i], lo, hi);
   }
   if (!(lo <= hi)) return;
   data.accel_step *= hi;
@@ -633,12 +637,11 @@ void brake_in_null_space(const Model& model, const JointLimitOptions& limits, Co
 // The largest s ∈ [0, 1] for τ = tau_base + s·tau_step that keeps every joint's acceleration
 // bounds (Flacco et al. 2015, §III), after braking where the base alone breaks them; 0 when
 // even then s = 0 breaks one (counted).
-double kinematic_scale(const Model& model, const JointLimitOptions& limits, ControllerData& data,
-                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+double kinematic_scale(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
                        const Eigen::MatrixXd& a) {
   data.accel_base = data.tau_base - h_plus_g + data.tau_external;
   data.llt.solveInPlace(data.accel_base);
-  brake_in_null_space(model, limits, data, v, a);
+  brake_in_null_space(model, data, a);
   data.accel_step = data.tau_step;
   data.llt.solveInPlace(data.accel_step);
   double lo = 0.0, hi = 1.0;
@@ -750,7 +753,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     data.tau_step += data.tau_posture;
   }
   data.tau_base = data.tau_task + data.tau_damping;
-  data.limit_scale = kinematic_scale(model, options.limits, data, v, h_plus_g, a);
+  data.limit_scale = kinematic_scale(model, data, h_plus_g, a);
   data.tau_avoidance = data.limit_scale * data.tau_step;
   if (options.mode == AvoidanceMode::kFull) {
     data.tau_base += data.tau_avoidance_previous;

@@ -265,6 +265,9 @@ struct ControllerData {
   Eigen::VectorXd tau_task, tau_damping, tau_direct, tau_base, tau_step, accel_base, accel_step;
   Eigen::VectorXd tau_brake;  ///< the null-space braking torque of the last tick (saturation)
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²
+  /// The accelerations that take each joint to its speed bounds one horizon ahead (the velocity
+  /// and position parts of accel_bound_lo/hi, without the acceleration limit), rad/s².
+  Eigen::VectorXd speed_bound_lo, speed_bound_hi;
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
   Eigen::VectorXd tau_null, tau_secondary, v_task;
   Eigen::LLT<Eigen::MatrixXd> llt;
