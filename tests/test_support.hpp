@@ -48,6 +48,27 @@ template <typename A, typename B>
   return ::testing::AssertionFailure() << out.str();
 }
 
+/// The cells of one column of a CSV text (its first line the header), by name, in row order;
+/// none where no column has that name.
+inline std::vector<std::string> csv_column(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream header(line);
+  int index = -1;
+  for (int i = 0; std::getline(header, cell, ','); ++i) {
+    if (cell == name) index = i;
+  }
+  std::vector<std::string> cells;
+  while (index >= 0 && std::getline(in, line)) {
+    std::istringstream row(line);
+    for (int i = 0; std::getline(row, cell, ','); ++i) {
+      if (i == index) cells.push_back(cell);
+    }
+  }
+  return cells;
+}
+
 /// A configuration drawn uniformly within [lower, upper] (seeded generator).
 inline Eigen::VectorXd random_configuration(std::mt19937& rng, const Eigen::VectorXd& lower,
                                             const Eigen::VectorXd& upper) {

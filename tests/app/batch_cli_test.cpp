@@ -54,6 +54,21 @@ class BatchCli : public ::testing::Test {
     return path.string();
   }
 
+  // A small sweep of a link-4 approach (base.yaml, 0.4 s) whose file ends with `rest` (its
+  // modes and parameters); returns the sweep file's path.
+  std::string write_small_sweep(const std::string& rest) {
+    std::ofstream(dir_ / "base.yaml")
+        << "name: base\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
+           "1.5707963267948966, 0.7853981633974483]\n"
+           "simulation: {duration: 0.4}\nobstacles:\n  - mesh: "
+        << test::source_path("assets/obstacles/sphere.obj") << "\n";
+    std::ofstream(dir_ / "sweep.yaml")
+        << "name: small\nscenario: base.yaml\n"
+           "approach: {target: [-0.1026, -0.1292, 0.6148], distance: 0.2, start: 0}\n"
+        << rest;
+    return (dir_ / "sweep.yaml").string();
+  }
+
   std::string three() {
     return write("a", -0.30) + " " + write("b", -0.28) + " " + write("c", -0.26);
   }
@@ -169,16 +184,8 @@ TEST_F(BatchCli, CheckPassesFailsAndNeedsAnExpectBlock) {
 }
 
 TEST_F(BatchCli, SweepWritesStatisticsAndItsShardsMerge) {
-  std::ofstream(dir_ / "base.yaml")
-      << "name: base\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
-         "1.5707963267948966, 0.7853981633974483]\n"
-         "simulation: {duration: 0.4}\nobstacles:\n  - mesh: "
-      << test::source_path("assets/obstacles/sphere.obj") << "\n";
-  std::ofstream(dir_ / "sweep.yaml")
-      << "name: small\nscenario: base.yaml\n"
-         "approach: {target: [-0.1026, -0.1292, 0.6148], distance: 0.2, start: 0}\n"
-         "parameters:\n  azimuth_deg: [-90, 180]\n  speed: [0.1, 0.2]\n";
-  const std::string sweep = (dir_ / "sweep.yaml").string();
+  const std::string sweep =
+      write_small_sweep("parameters:\n  azimuth_deg: [-90, 180]\n  speed: [0.1, 0.2]\n");
   const auto full = run_nsq("sweep " + sweep + " --jobs 2 --out " + (dir_ / "full").string());
   ASSERT_EQ(full.status, 0) << full.output;
   EXPECT_NE(full.output.find("small: 4 variants x 2 modes = 8 runs"), std::string::npos)
@@ -207,46 +214,21 @@ TEST_F(BatchCli, SweepWritesStatisticsAndItsShardsMerge) {
 // (the sweep's own parameters still set theirs), in the rows' scenario hash; a bad value is the
 // usual FILE:LINE: key: expected error with exit 2 and no output; --slurm passes it on.
 TEST_F(BatchCli, SweepSetOverridesTheBaseScenario) {
-  std::ofstream(dir_ / "base.yaml")
-      << "name: base\nrobot:\n  q0: [0.9, -0.7853981633974483, 0, -2.356194490192345, 0, "
-         "1.5707963267948966, 0.7853981633974483]\n"
-         "simulation: {duration: 0.4}\nobstacles:\n  - mesh: "
-      << test::source_path("assets/obstacles/sphere.obj") << "\n";
-  std::ofstream(dir_ / "sweep.yaml")
-      << "name: small\nscenario: base.yaml\nmodes: [projected]\n"
-         "approach: {target: [-0.1026, -0.1292, 0.6148], distance: 0.2, start: 0}\n"
-         "parameters:\n  speed: [0.1, 0.2]\n";
-  const std::string sweep = (dir_ / "sweep.yaml").string();
-  // The column of `name` in summary.csv, one value per row.
-  const auto column = [](const std::string& csv, const std::string& name) {
-    std::istringstream in(csv);
-    std::string line, cell;
-    std::getline(in, line);
-    std::istringstream header(line);
-    int index = -1;
-    for (int i = 0; std::getline(header, cell, ','); ++i) {
-      if (cell == name) index = i;
-    }
-    std::vector<std::string> values;
-    while (std::getline(in, line)) {
-      std::istringstream row(line);
-      for (int i = 0; std::getline(row, cell, ','); ++i) {
-        if (i == index) values.push_back(cell);
-      }
-    }
-    return values;
-  };
+  const std::string sweep =
+      write_small_sweep("modes: [projected]\nparameters:\n  speed: [0.1, 0.2]\n");
   ASSERT_EQ(run_nsq("sweep " + sweep + " --jobs 2 --out " + (dir_ / "plain").string()).status, 0);
   const auto set = run_nsq("sweep " + sweep + " --jobs 2 --set simulation.duration=0.25 " +
                            "--set avoidance.rho0=0.1 --out " + (dir_ / "set").string());
   ASSERT_EQ(set.status, 0) << set.output;
   const std::string plain = read(dir_ / "plain" / "summary.csv");
   const std::string overridden = read(dir_ / "set" / "summary.csv");
-  EXPECT_EQ(column(plain, "duration_s"), (std::vector<std::string>{"0.4", "0.4"}));
-  EXPECT_EQ(column(overridden, "duration_s"), (std::vector<std::string>{"0.25", "0.25"}));
-  EXPECT_EQ(column(overridden, "parameters.rho0"), (std::vector<std::string>{"0.1", "0.1"}));
-  EXPECT_EQ(column(overridden, "sweep.speed"), column(plain, "sweep.speed"));
-  EXPECT_NE(column(overridden, "scenario_hash"), column(plain, "scenario_hash"));
+  EXPECT_EQ(test::csv_column(plain, "duration_s"), (std::vector<std::string>{"0.4", "0.4"}));
+  EXPECT_EQ(test::csv_column(overridden, "duration_s"), (std::vector<std::string>{"0.25", "0.25"}));
+  EXPECT_EQ(test::csv_column(overridden, "parameters.rho0"),
+            (std::vector<std::string>{"0.1", "0.1"}));
+  EXPECT_EQ(test::csv_column(overridden, "sweep.speed"), test::csv_column(plain, "sweep.speed"));
+  EXPECT_NE(test::csv_column(overridden, "scenario_hash"),
+            test::csv_column(plain, "scenario_hash"));
 
   const auto bad =
       run_nsq("sweep " + sweep + " --set avoidance.rho0=-1 --out " + (dir_ / "bad").string());

@@ -28,23 +28,14 @@ RunSummary run(const Scenario& s, AvoidanceMode mode = AvoidanceMode::kProjected
   return run_scenario(s, mode, {});
 }
 
-// One column of a time series (timeseries.csv), by name.
+// One column of a time series (the file timeseries.csv), by name.
 std::vector<double> column(const std::string& csv, const std::string& name) {
   std::ifstream in(csv);
-  std::string line, cell;
-  std::getline(in, line);
-  std::istringstream header(line);
-  int index = -1;
-  for (int i = 0; std::getline(header, cell, ','); ++i) {
-    if (cell == name) index = i;
-  }
+  std::stringstream text;
+  text << in.rdbuf();
   std::vector<double> values;
-  while (index >= 0 && std::getline(in, line)) {
-    std::istringstream row(line);
-    for (int i = 0; std::getline(row, cell, ','); ++i) {
-      if (i == index) values.push_back(std::stod(cell));
-    }
-  }
+  for (const std::string& cell : test::csv_column(text.str(), name))
+    values.push_back(std::stod(cell));
   return values;
 }
 

@@ -44,6 +44,15 @@ class HeldTask : public ::testing::Test {
     options.limits.acceleration = Eigen::VectorXd(7);
     options.limits.acceleration << 15, 7.5, 10, 12.5, 15, 20, 20;
   }
+  // A random configuration at least `margin` (rad) inside every position limit.
+  Eigen::VectorXd random_configuration_inside(double margin) {
+    const Eigen::VectorXd q =
+        test::random_configuration(rng, model.lower_limits(), model.upper_limits());
+    return q.array()
+        .max(model.lower_limits().array() + margin)
+        .min(model.upper_limits().array() - margin)
+        .matrix();
+  }
   Eigen::VectorXd random_velocity(double fraction) {
     Eigen::VectorXd v(7);
     for (int i = 0; i < 7; ++i)
@@ -130,11 +139,7 @@ TEST_F(HeldTask, LimitScaleKeepsAccelerationAndVelocityBounds) {
   options.field.gain = 0.05;                    // a field 25 times the Fig. 5 one
   int scaled = 0, checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    Eigen::VectorXd q = test::random_configuration(rng, model.lower_limits(), model.upper_limits());
-    q = q.array()
-            .max(model.lower_limits().array() + 0.1)
-            .min(model.upper_limits().array() - 0.1)
-            .matrix();
+    const Eigen::VectorXd q = random_configuration_inside(0.1);
     hold_current_pose(model, ee, data, q);
     // A self-motion at up to half the velocity limits: the end effector still.
     compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {}, 1e-3);
@@ -282,11 +287,7 @@ TEST_F(HeldTask, NullSpaceBrakeKeepsTheOtherJointsSpeedBounds) {
   int braked = 0, held_back = 0;
   for (int trial = 0; trial < 600; ++trial) {
     const int joint = trial % 2 == 0 ? 0 : 3;
-    Eigen::VectorXd q = test::random_configuration(rng, model.lower_limits(), model.upper_limits());
-    q = q.array()
-            .max(model.lower_limits().array() + 0.3)
-            .min(model.upper_limits().array() - 0.3)
-            .matrix();
+    Eigen::VectorXd q = random_configuration_inside(0.3);
     q[joint] = model.lower_limits()[joint] + margin + 0.01;
     hold_current_pose(model, ee, data, q);
     compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {}, 1e-3);
@@ -340,11 +341,7 @@ TEST_F(HeldTask, OverrideBrakesThroughTheBrakedJointsOwnMotors) {
   const double horizon = options.limits.horizon;
   int overridden = 0, clamped = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    Eigen::VectorXd q = test::random_configuration(rng, model.lower_limits(), model.upper_limits());
-    q = q.array()
-            .max(model.lower_limits().array() + 0.3)
-            .min(model.upper_limits().array() - 0.3)
-            .matrix();
+    const Eigen::VectorXd q = random_configuration_inside(0.3);
     Eigen::VectorXd v = random_velocity(0.3);
     v[0] = 0.995 * model.velocity_limits()[0];
     v[5] = -0.995 * model.velocity_limits()[5];
