@@ -154,9 +154,8 @@ ControllerData::ControllerData(const Model& model)
   mass_previous = Eigen::MatrixXd::Zero(n, n);
   j_n = Eigen::RowVectorXd::Zero(n);
   j_critical = Eigen::RowVectorXd::Zero(n);
-  for (Eigen::VectorXd* v :
-       {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake, &accel_base,
-        &accel_step, &accel_bound_lo, &accel_bound_hi, &speed_bound_lo, &speed_bound_hi})
+  for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
+                             &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
   active_previous.reserve(active.capacity());
@@ -387,8 +386,11 @@ void yield_avoidance(const Model& model, const ControllerOptions& options, Contr
 // The speeds [v_lo, v_hi] joint i may have at q: `fraction` of its velocity limit, and the speed
 // from which it can still brake before `margin` from its position limits (±inf where it has
 // neither). With `restore`, a joint already past the margin gets a bound that returns it.
+// `others_time` (s, 0: none) is how long the other joints take to brake: a joint that must stop
+// with them (a self-motion in a one-dimensional null space stops as a whole, every joint
+// decelerating in proportion) covers v·T/2 braking over T, so its speed is held to 2 room / T too.
 void speed_bounds(const JointLimitOptions& limits, int i, double q, double fraction, double margin,
-                  double& v_lo, double& v_hi, bool restore = false) {
+                  double& v_lo, double& v_hi, bool restore = false, double others_time = 0.0) {
   v_hi = std::numeric_limits<double>::infinity();
   v_lo = -v_hi;
   if (limits.velocity.size() > i && limits.velocity[i] > 0) {
@@ -406,6 +408,10 @@ void speed_bounds(const JointLimitOptions& limits, int i, double q, double fract
     const double room_down = q - limits.lower[i] - margin;
     v_hi = std::min(v_hi, std::sqrt(2.0 * braking * std::max(0.0, room_up)));
     v_lo = std::max(v_lo, -std::sqrt(2.0 * braking * std::max(0.0, room_down)));
+    if (others_time > 0.0) {
+      v_hi = std::min(v_hi, 2.0 * std::max(0.0, room_up) / others_time);
+      v_lo = std::max(v_lo, -2.0 * std::max(0.0, room_down) / others_time);
+    }
     // Past the margin (a push got it there), a return that would cover the excess in one
     // horizon (Flacco et al. 2015's (Q_max − q)/T), at most at the velocity bound.
     if (restore && room_up < 0.0) v_hi = std::max(room_up / limits.horizon, -fastest_return);
@@ -413,34 +419,49 @@ void speed_bounds(const JointLimitOptions& limits, int i, double q, double fract
   }
 }
 
-// The per-joint acceleration bounds of the limits one horizon ahead (Flacco et al. 2015, §III),
-// as [lo, hi], and their velocity and position part alone, [speed_lo, speed_hi] (the
-// accelerations that reach the speed bounds); a joint without limits gets ±inf.
-void acceleration_bounds(const JointLimitOptions& limits, int i, double q, double v, double& lo,
-                         double& hi, double& speed_lo, double& speed_hi) {
+// The per-joint acceleration bounds [lo, hi] of the limits one horizon ahead (Flacco et al.
+// 2015, §III), the other joints braking over `others_time` (speed_bounds); a joint without limits
+// gets ±inf.
+void acceleration_bounds(const JointLimitOptions& limits, int i, double q, double v,
+                         double others_time, double& lo, double& hi) {
   double v_lo, v_hi;
-  speed_bounds(limits, i, q, limits.velocity_fraction, limits.position_margin, v_lo, v_hi);
+  speed_bounds(limits, i, q, limits.velocity_fraction, limits.position_margin, v_lo, v_hi, false,
+               others_time);
   const double t = limits.horizon;
-  speed_hi = std::isfinite(v_hi) ? (v_hi - v) / t : std::numeric_limits<double>::infinity();
-  speed_lo = std::isfinite(v_lo) ? (v_lo - v) / t : -std::numeric_limits<double>::infinity();
-  lo = -std::numeric_limits<double>::infinity();
-  hi = std::numeric_limits<double>::infinity();
+  lo = std::isfinite(v_lo) ? (v_lo - v) / t : -std::numeric_limits<double>::infinity();
+  hi = std::isfinite(v_hi) ? (v_hi - v) / t : std::numeric_limits<double>::infinity();
   if (limits.acceleration.size() > i) {
-    hi = limits.acceleration_fraction * limits.acceleration[i];
-    lo = -hi;
+    hi = std::min(hi, limits.acceleration_fraction * limits.acceleration[i]);
+    lo = std::max(lo, -limits.acceleration_fraction * limits.acceleration[i]);
   }
-  hi = std::min(hi, speed_hi);
-  lo = std::max(lo, speed_lo);
 }
 
-// Every joint's acceleration bounds at (q, q̇) into data.accel_bound_lo/hi and their speed part
-// into data.speed_bound_lo/hi, once per tick: the task scaling, the null-space braking and the
-// limit scale all keep them.
+// Every joint's acceleration bounds at (q, q̇) into data.accel_bound_lo/hi, once per tick: the
+// task scaling, the null-space braking and the limit scale all keep them. Each joint's position
+// bound is planned on the braking time of the slowest other joint at the position bound's
+// deceleration (|q̇_j| / (a_j/2), speed_bounds): on its own braking time alone, a joint near its
+// limit in a self-motion the others brake more slowly kept a speed the null space could not take
+// from it within their acceleration bounds (held/self_motion_limit.yaml: the override pushed
+// joint 1 back, 1.75 mm of drift).
 void joint_acceleration_bounds(const Model& model, const JointLimitOptions& limits,
                                ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  double first = 0.0, second = 0.0;  // the two longest braking times
+  int slowest = -1;
+  const bool coupled = limits.acceleration.size() == model.nq();
+  for (int i = 0; coupled && i < model.nq(); ++i) {
+    const double braking = 0.5 * limits.acceleration_fraction * limits.acceleration[i];
+    const double time = std::abs(v[i]) / braking;
+    if (time > first) {
+      second = first;
+      first = time;
+      slowest = i;
+    } else if (time > second) {
+      second = time;
+    }
+  }
   for (int i = 0; i < model.nq(); ++i) {
-    acceleration_bounds(limits, i, data.dynamics.q[i], v[i], data.accel_bound_lo[i],
-                        data.accel_bound_hi[i], data.speed_bound_lo[i], data.speed_bound_hi[i]);
+    acceleration_bounds(limits, i, data.dynamics.q[i], v[i], i == slowest ? second : first,
+                        data.accel_bound_lo[i], data.accel_bound_hi[i]);
   }
 }
 
@@ -597,7 +618,7 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
 // to their bounds in the least-squares sense is added as the torque A Z c, which moves no end
 // effector (J_P A⁻¹ A Z c = J_P Z c = 0), scaled back so that no other joint is taken past its
-// speed bounds (below). Reads data.accel_bound_lo/hi and speed_bound_lo/hi; fills data.tau_brake.
+// acceleration bounds (below). Reads data.accel_bound_lo/hi; fills data.tau_brake.
 void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::MatrixXd& a) {
   const JointMatrix& z = data.projector.joint_basis;
   const int k = static_cast<int>(z.cols());
@@ -618,14 +639,15 @@ void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::
   normal.diagonal().array() += 1e-12;  // a joint the null space cannot move asks for nothing
   const JointVector c = normal.ldlt().solve(rhs);
   data.accel_step.noalias() = z * c;  // the braking acceleration
-  // Scaled back so that it takes no joint past the speed it can still stop from (its velocity
-  // and position bounds one horizon ahead, not its acceleration bound): where the null space
-  // barely moves the braked joint, its least-squares brake would whip the others past their
-  // velocity limits. What the brake then leaves undone the override does.
+  // Scaled back so that it takes no other joint past its acceleration bounds (a joint already
+  // past them no farther): where the null space barely moves the braked joint, its least-squares
+  // brake asks the others for many times their limits (held/wrist_crush.yaml: 50-70 rad/s²; near
+  // q2 = 0, where joints 1 and 3 counter-rotate almost freely, 200 rad/s² and a velocity reflex
+  // of joint 3). What the brake then leaves undone the override does.
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < model.nq(); ++i) {
-    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.speed_bound_lo[i],
-                    data.speed_bound_hi[i], lo, hi);
+    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i],
+                    data.accel_bound_hi[i], lo, hi);
   }
   if (!(lo <= hi)) return;
   data.accel_step *= hi;

@@ -34,9 +34,11 @@
 // margin of its limit (a push holding it there is pushed back), the joint limits override the
 // task in the joint space, through the braked joints' own motors (the only term that moves the
 // end effector, and only then). The null-space brake is scaled back so that it takes no other
-// joint past its speed bounds. Under strict priority, a task recovering from a push (its error
-// beyond the clamp below) is scaled down to the joint acceleration bounds, to no less than
-// limits.recovery_share, so that its return does not whip a joint past its velocity limit.
+// joint past its acceleration bounds, and each joint's position bound is planned on the braking
+// time of the slowest other joint (a self-motion stops as a whole). Under strict priority, a task
+// recovering from a push (its error beyond the clamp below) is scaled down to the joint
+// acceleration bounds, to no less than limits.recovery_share, so that its return does not whip a
+// joint past its velocity limit.
 //
 // `safety` priority (Priority): a pair's activation λ rises smoothly (C¹) from 0 to 1 over the
 // transition width below avoidance.critical_distance, measured on the distance the link would
@@ -265,9 +267,6 @@ struct ControllerData {
   Eigen::VectorXd tau_task, tau_damping, tau_direct, tau_base, tau_step, accel_base, accel_step;
   Eigen::VectorXd tau_brake;  ///< the null-space braking torque of the last tick (saturation)
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²
-  /// The accelerations that take each joint to its speed bounds one horizon ahead (the velocity
-  /// and position parts of accel_bound_lo/hi, without the acceleration limit), rad/s².
-  Eigen::VectorXd speed_bound_lo, speed_bound_hi;
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
   Eigen::VectorXd tau_null, tau_secondary, v_task;
   Eigen::LLT<Eigen::MatrixXd> llt;

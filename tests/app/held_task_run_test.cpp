@@ -157,13 +157,14 @@ void ExpectVelocityReflex(const RunSummary& s) {
   EXPECT_EQ(s.reflex->limit, "velocity");
 }
 
-// A rock pressing into the forearm (link 5) for 0.7 s: the push drives a self-motion the
-// controller's model does not know of. With the external-torque estimate the joint bounds see it
-// and brake; without it (the bounds and the override then trust the model alone) joint 6 runs past
-// its velocity limit. (The arm reaches 0.86 of its limits with it, 1.23 without: in
-// sweeps/poses_and_links.yaml 25 and 19 runs of 200 break a limit without it, none with it.)
+// A box at 23 cm/s pressing 2-3 cm into the upper arm (link 3) for half a second: the push
+// drives a self-motion the controller's model does not know of. With the external-torque
+// estimate the joint bounds see it and brake; without it (the bounds and the override then trust
+// the model alone) a joint runs past its velocity limit. (The arm reaches 0.95 of its limits with
+// it, 1.28 and 1.16 without: in sweeps/poses_and_links.yaml 15 and 12 runs of 200 break a limit
+// without it, none with it.)
 TEST(ExternalTorque, TheBoundsBrakeAgainstAPushTheModelDoesNotKnow) {
-  Scenario scenario = held("rock_push");
+  Scenario scenario = held("box_push");
   ExpectTouchedWithinTheLimits(scenario);
   scenario.controller.limits.external_torque_filter = 0.0;
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
@@ -201,6 +202,23 @@ TEST(Brake, TheNullSpaceBrakeKeepsTheOtherJointsWithinTheirLimits) {
     EXPECT_GT(s.task_yield_time_s, 0.0);
   for (const RunSummary& s : ExpectTouchedWithinTheLimits(held("wrist_crush")))
     EXPECT_EQ(s.limit_violation_steps, 0);
+}
+
+// A self-motion with joint 1 at 0.9 of its velocity limit towards its position limit (a sphere
+// at the elbow, variant 22 of sweeps/approach_directions.yaml): the null space stops it as a
+// whole, so joint 1's position bound is planned on the slowest joint's braking time and the brake
+// keeps every other joint's acceleration bounds. The projected run then holds the end effector to
+// 0.09 mm within 0.90 of the acceleration limits, without the override; on joint 1's own braking
+// time the override pushed joint 1 back (101 ticks, 1.75 mm), and with the brake scaled to the
+// speed bounds only the other joints reached 2.7 times their acceleration limits.
+TEST(Brake, ASelfMotionStopsAsAWholeWithinTheAccelerationLimits) {
+  const RunSummary s = run(held("self_motion_limit"));
+  EXPECT_EQ(s.contact_steps, 0);
+  EXPECT_FALSE(s.reflex.has_value());
+  EXPECT_EQ(s.override_steps, 0);
+  EXPECT_LT(s.ee_pos_drift_max_m, 1e-3);
+  EXPECT_LE(*s.max_joint_speed_ratio, 0.9 + 1e-6);
+  EXPECT_LE(*s.max_joint_accel_ratio, 0.9 + 1e-6);
 }
 
 // The time series shows the limit mechanisms at work, tick by tick (log_rate = 1/dt): the
@@ -256,20 +274,22 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
     EXPECT_GT(safety.task_yield_time_s, 0.0);
 }
 
-// A sphere passing the hand at 20 cm/s, link 5 yielding under safety priority: the task pulling
-// the end effector back takes joint 2 past its acceleration bound, which leaves the joint bounds
-// no room for the yield, and the sphere touches (unprojected); with the task scaled towards the
-// bounds while the pair is activated (the default yield_task_share, 0.5) both modes keep it more
-// than 2 cm away within the limits.
+// A box at 12 cm/s at the upper arm (link 3) under safety priority: the task pulling the
+// yielding end effector back takes a joint past its acceleration bound, which leaves the joint
+// bounds no room for the yield, and the box touches (4.6 and 7.2 mm deep); with the task scaled
+// towards the bounds while the pair is activated (the default yield_task_share, 0.5) both modes
+// keep it more than 1.5 cm away within the limits. (In sweeps/poses_and_links_safety.yaml 43 and
+// 36 runs of 200 touch without it, 32 and 27 with it.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
-  Scenario scenario = held("hand_pass");
+  Scenario scenario = held("box_yield_room");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
   for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
-    EXPECT_GT(s.min_clearance_m, 0.02);
+    EXPECT_GT(s.min_clearance_m, 0.015);
     EXPECT_GT(s.task_yield_time_s, 0.0);
   }
   scenario.controller.priority.task_share = 1.0;
-  EXPECT_GT(run(scenario, AvoidanceMode::kUnprojected).contact_steps, 0);
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
+    EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
 }
 
 // A sphere at 20 cm/s into the elbow from the front: strict priority lets it touch; under safety

@@ -272,20 +272,21 @@ void speed_bounds(const JointLimitOptions& limits, int i, double q, double fract
                 -std::sqrt(2.0 * braking * std::max(0.0, q - limits.lower[i] - margin)));
 }
 
-// The null-space brake of a joint coasting into its position limit takes no other joint past the
-// speed it can still stop from: at random poses, joint 1 (or 4) moving in a self-motion towards
-// its lower limit faster than it can stop before the margin, every joint whose speed one horizon
-// ahead kept its bounds without the brake keeps them with it. Where the null space barely moves
-// the braked joint, the least-squares brake alone asked the others for several times their limits
-// (held/wrist_crush.yaml: joints 2, 5 and 6 at 50-70 rad/s², joint 2 then past its velocity limit).
-TEST_F(HeldTask, NullSpaceBrakeKeepsTheOtherJointsSpeedBounds) {
+// The null-space brake of a joint coasting into its position limit takes no other joint past its
+// acceleration bounds: at random poses, joint 1 (or 4) moving in a self-motion towards its lower
+// limit faster than it can stop before the margin, every joint whose acceleration kept its bounds
+// without the brake keeps them with it. Where the null space barely moves the braked joint, the
+// least-squares brake alone asked the others for several times their limits
+// (held/wrist_crush.yaml: joints 2, 5 and 6 at 50-70 rad/s²); scaled to the speed bounds only,
+// near q2 = 0 joints 1 and 3 were whipped at 200 rad/s² into a velocity reflex.
+TEST_F(HeldTask, NullSpaceBrakeKeepsTheOtherJointsAccelerationBounds) {
   use_panda_limits();
   options.limits.torque_rate = 0.0;
   options.limits.external_torque_filter = 0.0;
   options.limits.override_fraction = 0.0;  // the brake alone
-  const double margin = options.limits.position_margin, horizon = options.limits.horizon;
+  const double margin = options.limits.position_margin;
   int braked = 0, held_back = 0;
-  for (int trial = 0; trial < 600; ++trial) {
+  for (int trial = 0; trial < 1000; ++trial) {
     const int joint = trial % 2 == 0 ? 0 : 3;
     Eigen::VectorXd q = random_configuration_inside(0.3);
     q[joint] = model.lower_limits()[joint] + margin + 0.01;
@@ -305,15 +306,14 @@ TEST_F(HeldTask, NullSpaceBrakeKeepsTheOtherJointsSpeedBounds) {
     const Eigen::VectorXd brake = a.llt().solve(data.tau_brake);
     bool at_bound = false;
     for (int i = 0; i < 7; ++i) {
-      double lo, hi;
-      speed_bounds(options.limits, i, q[i], options.limits.velocity_fraction, margin, lo, hi);
-      const double before = v[i] + horizon * (accel[i] - brake[i]);
+      const double lo = data.accel_bound_lo[i], hi = data.accel_bound_hi[i];
+      const double before = accel[i] - brake[i];
       if (before < lo || before > hi) continue;  // a joint the brake is for
-      const double after = v[i] + horizon * accel[i];
-      const double tolerance = 1e-9 * (1.0 + std::abs(after));
-      EXPECT_GE(after, lo - tolerance) << "joint " << i + 1 << " trial " << trial;
-      EXPECT_LE(after, hi + tolerance) << "joint " << i + 1 << " trial " << trial;
-      if (std::abs(after - lo) < tolerance || std::abs(after - hi) < tolerance) at_bound = true;
+      const double tolerance = 1e-9 * (1.0 + std::abs(accel[i]));
+      EXPECT_GE(accel[i], lo - tolerance) << "joint " << i + 1 << " trial " << trial;
+      EXPECT_LE(accel[i], hi + tolerance) << "joint " << i + 1 << " trial " << trial;
+      if (std::abs(accel[i] - lo) < tolerance || std::abs(accel[i] - hi) < tolerance)
+        at_bound = true;
     }
     if (at_bound) ++held_back;
   }
@@ -321,6 +321,41 @@ TEST_F(HeldTask, NullSpaceBrakeKeepsTheOtherJointsSpeedBounds) {
   // joint past its bounds (it is then held at that bound).
   EXPECT_GT(braked, 100);
   EXPECT_GT(held_back, 10);
+}
+
+// A joint's position bound is planned on the braking time of the slowest other joint: with
+// joint 1 near its upper limit and joint 4 moving fast, joint 1's acceleration bound is the one
+// that takes it one horizon ahead to min(0.9 of its velocity limit, sqrt(2 b_1 room),
+// 2 room / T_4), T_4 = |q̇_4| / b_4, b_i half the allowed deceleration (DESIGN.md §10); with the
+// other joints still, its own braking alone.
+TEST_F(HeldTask, PositionBoundPlansOnTheSlowestJointsBrakingTime) {
+  use_panda_limits();
+  const JointLimitOptions& limits = options.limits;
+  Eigen::VectorXd q = test::panda_ready();
+  const double room = 0.1;
+  q[0] = model.upper_limits()[0] - limits.position_margin - room;
+  hold_current_pose(model, ee, data, q);
+  const auto braking = [&](int i) {
+    return 0.5 * limits.acceleration_fraction * limits.acceleration[i];
+  };
+  for (const double v4 : {0.0, 0.5, 1.5}) {
+    SCOPED_TRACE("joint 4 at " + std::to_string(v4) + " rad/s");
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+    v[0] = 0.7;
+    v[3] = v4;
+    compute_control(model, ee, options, data, q, v, {}, 1e-3);
+    double speed =
+        std::min(limits.velocity_fraction * limits.velocity[0], std::sqrt(2.0 * braking(0) * room));
+    const double others = std::abs(v4) / braking(3);  // the only other joint moving
+    if (others > 0.0) speed = std::min(speed, 2.0 * room / others);
+    const double expected = std::min(limits.acceleration_fraction * limits.acceleration[0],
+                                     (speed - v[0]) / limits.horizon);
+    EXPECT_NEAR(data.accel_bound_hi[0], expected, 1e-9);
+  }
+  // At 1.5 rad/s joint 4 needs 0.27 s to brake: joint 1 may then reach 0.75 rad/s (2 · 0.1 /
+  // 0.27) one horizon ahead, 5 rad/s² from its 0.7 rad/s, where its own braking (to 1.16 rad/s)
+  // left it the whole acceleration bound, 13.5 rad/s².
+  EXPECT_NEAR(data.accel_bound_hi[0], 5.0, 1e-9);
 }
 
 // The override brakes through the braked joints' own motors, scaled as a whole to their torque
