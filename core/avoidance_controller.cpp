@@ -154,8 +154,9 @@ ControllerData::ControllerData(const Model& model)
   mass_previous = Eigen::MatrixXd::Zero(n, n);
   j_n = Eigen::RowVectorXd::Zero(n);
   j_critical = Eigen::RowVectorXd::Zero(n);
-  for (Eigen::VectorXd* v : {&tau_task, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
-                             &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
+  for (Eigen::VectorXd* v :
+       {&tau_task, &tau_task_bias, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
+        &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
   active_previous.reserve(active.capacity());
@@ -241,16 +242,21 @@ void primary_task(const Model& model, int ee, const ControllerOptions& options,
   command.tail<3>() = options.kp_orientation * angle * rotation.axis() -
                       options.kd_orientation * data.v_task.tail<3>();
   data.task_acceleration = command;
-  if (options.cancel_bias) command -= link_bias_acceleration(model, d, ee, v);
+  Vector6 bias = Vector6::Zero();
+  if (options.cancel_bias) bias = link_bias_acceleration(model, d, ee, v);
+  command -= bias;
   data.llt.compute(a);
   data.weighted_jt = data.j_p.transpose();
   for (int c = 0; c < 6; ++c)  // column by column: Eigen's blocked solve costs more at 7×6
     data.llt.matrixL().solveInPlace(data.weighted_jt.col(c));
   Matrix6 lambda_inverse;
   lambda_inverse.noalias() = data.weighted_jt.transpose() * data.weighted_jt;
-  const Vector6 task_force = task_inertia(lambda_inverse, options.task_inertia_tolerance) * command;
+  const Matrix6 inertia = task_inertia(lambda_inverse, options.task_inertia_tolerance);
+  const Vector6 task_force = inertia * command;
   data.tau_task.noalias() = data.j_p.transpose() * task_force;
   data.tau_task += h_plus_g;
+  const Vector6 bias_force = -(inertia * bias);
+  data.tau_task_bias.noalias() = data.j_p.transpose() * bias_force;
 }
 
 // One term per link–obstacle pair within ρ_0: the mode's force through the projector, (1 − λ)
@@ -586,8 +592,10 @@ void override_task(const Model& model, const ControllerOptions& options, Control
   data.tau += data.tau_override;
 }
 
-// The task's torque beyond h + g scaled towards the largest s_T ∈ [0, 1] whose joint
-// accelerations (with τ̂_ext) keep the joint bounds, to no less than `floor`, by `weight`:
+// The task's torque beyond h + g and its cancellation of J̇_P q̇ scaled towards the largest
+// s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, to no less than
+// `floor`, by `weight` (the cancellation itself is never scaled: scaled, it left (1 − s) J̇_P q̇,
+// quadratic in the joint speed, to accelerate the end effector, and the return fed on it):
 // s = 1 − weight (1 − max(s_T, floor)) (the task scaling of Flacco, De Luca & Khatib 2015, §IV,
 // where the task may give way). Under safety priority while the task yields (weight λ, floor
 // task_share): a task pulling the yielding end effector back would otherwise take a joint past
@@ -598,10 +606,10 @@ void override_task(const Model& model, const ControllerOptions& options, Control
 // stay there, but the task must not take it farther.
 void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
                           double weight, double floor) {
-  data.tau_step = data.tau_task - h_plus_g;
+  data.tau_step = data.tau_task - h_plus_g - data.tau_task_bias;
   data.accel_step = data.tau_step;
   data.llt.solveInPlace(data.accel_step);
-  data.accel_base = data.tau_external;
+  data.accel_base = data.tau_external + data.tau_task_bias;
   data.llt.solveInPlace(data.accel_base);
   double lo = 0.0, hi = 1.0;
   for (int i = 0; i < model.nq(); ++i) {
@@ -610,7 +618,7 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
   }
   const double share = std::max(floor, hi);  // s = 0 keeps every bound
   const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
-  data.tau_task = h_plus_g + scale * data.tau_step;
+  data.tau_task = h_plus_g + data.tau_task_bias + scale * data.tau_step;
 }
 
 // Saturation in the null space (Flacco et al. 2015): where the task and damping alone take a

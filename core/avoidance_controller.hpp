@@ -265,6 +265,7 @@ struct ControllerData {
   Eigen::RowVectorXd j_n;         ///< nᵀ J_S of a pair (safety priority)
   Eigen::RowVectorXd j_critical;  ///< nᵀ J_S of the pair with the largest λ
   Eigen::VectorXd tau_task, tau_damping, tau_direct, tau_base, tau_step, accel_base, accel_step;
+  Eigen::VectorXd tau_task_bias;  ///< −J_Pᵀ Λ_P J̇_P q̇, the task's cancellation of the drift term
   Eigen::VectorXd tau_brake;  ///< the null-space braking torque of the last tick (saturation)
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)

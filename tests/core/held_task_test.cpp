@@ -114,6 +114,39 @@ TEST_F(HeldTask, EndEffectorAccelerationIsTheCommandAtAnySpeed) {
   RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
+// A task scaled to the joint bounds (strict priority, recovering from a push: its error beyond the
+// clamp) still cancels the drift term: at random states with joint speeds up to 0.8 of the
+// velocity limits and a target 5 cm off, the end effector accelerates along the commanded a_P,
+// ẍ = c a_P with c in [recovery_share, 1], whatever J̇_P q̇ is. Scaled with the rest of the task
+// the cancellation left (1 − c) J̇_P q̇, quadratic in the speed, which fed back on the task's
+// return (poses_and_links_safety variant 196 with yield_speed 0.1: joint 7 at 3.7 times its
+// velocity limit).
+TEST_F(HeldTask, ATaskScaledToTheBoundsStillCancelsTheDriftTerm) {
+  use_panda_limits();
+  options.limits.torque_rate = 0.0;
+  options.limits.override_fraction = 0.0;
+  options.limits.external_torque_filter = 0.0;
+  int scaled = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::VectorXd q = random_configuration_inside(0.3);
+    const Eigen::VectorXd v = random_velocity(0.8);
+    forward_kinematics(model, data.dynamics, q);
+    data.target = link_pose(model, data.dynamics, ee);
+    data.target.translation() +=
+        0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    compute_control(model, ee, options, data, q, v, {}, 1e-3);
+    if (data.saturated) continue;  // a clamped torque is not the law
+    const Vector6d x_ddot = predicted_acceleration(q, v, data.tau);
+    const Vector6d& a_p = data.task_acceleration;
+    const double c = x_ddot.dot(a_p) / a_p.squaredNorm();
+    ASSERT_LT((x_ddot - c * a_p).norm(), 1e-9 * std::max(1.0, a_p.norm())) << "trial " << trial;
+    EXPECT_GE(c, options.limits.recovery_share - 1e-9) << "trial " << trial;
+    EXPECT_LE(c, 1.0 + 1e-9) << "trial " << trial;
+    if (c < 0.999) ++scaled;
+  }
+  EXPECT_GT(scaled, 30);  // the scaling acted
+}
+
 // Under the kinematic projector the same law is not decoupled (J_P A⁻¹ N_Pᵀ ≠ 0): the test
 // above could fail, and does, with it.
 TEST_F(HeldTask, KinematicProjectorIsNotDecoupled) {

@@ -1,7 +1,7 @@
 # A box at 12 cm/s at link 3 (the upper arm) under safety priority: variant 111 of
 # scenarios/sweeps/poses_and_links_safety.yaml. The arm yields; with the task's torque scaled
 # towards the joint acceleration bounds while the pair is activated (yield_task_share 0.5, the
-# default) the box stays 21.5 and 19.6 mm away, within the limits; never scaled
+# default) the box stays 21.3 and 19.6 mm away, within the limits; never scaled
 # (yield_task_share: 1), the task pulling the end effector back leaves the yield no room and the
 # box touches, 4.6 and 7.2 mm deep.
 name: box_yield_room
