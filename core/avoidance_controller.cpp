@@ -592,9 +592,9 @@ void override_task(const Model& model, const ControllerOptions& options, Control
   data.tau += data.tau_override;
 }
 
-// The task's torque beyond h + g and its cancellation of J̇_P q̇ scaled towards the largest
-// s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, to no less than
-// `floor`, by `weight` (the cancellation itself is never scaled: scaled, it left (1 − s) J̇_P q̇,
+// The task's torque beyond h + g and beyond its cancellation of J̇_P q̇ scaled towards the
+// largest s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, to no less
+// than `floor`, by `weight` (the cancellation is never scaled: scaled, it left (1 − s) J̇_P q̇,
 // quadratic in the joint speed, to accelerate the end effector, and the return fed on it):
 // s = 1 − weight (1 − max(s_T, floor)) (the task scaling of Flacco, De Luca & Khatib 2015, §IV,
 // where the task may give way). Under safety priority while the task yields (weight λ, floor
