@@ -161,7 +161,7 @@ void ExpectVelocityReflex(const RunSummary& s) {
 // drives a self-motion the controller's model does not know of. With the external-torque
 // estimate the joint bounds see it and brake; without it (the bounds and the override then trust
 // the model alone) a joint runs past its velocity limit. (The arm reaches 0.95 of its limits with
-// it, 1.28 and 1.16 without: in sweeps/poses_and_links.yaml 15 and 12 runs of 200 break a limit
+// it, 1.28 and 1.16 without: in sweeps/poses_and_links.yaml 14 and 11 runs of 200 break a limit
 // without it, none with it.)
 TEST(ExternalTorque, TheBoundsBrakeAgainstAPushTheModelDoesNotKnow) {
   Scenario scenario = held("box_push");
@@ -279,7 +279,8 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 // bounds no room for the yield, and the box touches (4.6 and 7.2 mm deep); with the task scaled
 // towards the bounds while the pair is activated (the default yield_task_share, 0.5) both modes
 // keep it more than 1.5 cm away within the limits. (In sweeps/poses_and_links_safety.yaml 43 and
-// 36 runs of 200 touch without it, 32 and 27 with it.)
+// 36 runs of 200 touch without it, and 2 and 2 break a velocity limit; 32 and 28 touch with it,
+// none breaks one.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("box_yield_room");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
