@@ -395,6 +395,15 @@ void yield_avoidance(const Model& model, const ControllerOptions& options, Contr
 // `others_time` (s, 0: none) is how long the other joints take to brake: a joint that must stop
 // with them (a self-motion in a one-dimensional null space stops as a whole, every joint
 // decelerating in proportion) covers v·T/2 braking over T, so its speed is held to 2 room / T too.
+// rad/s², the deceleration joint i's position bound plans its braking with: half the one the
+// bounds allow (the rest is margin for a controller model that is not the plant's), or
+// limits.braking where the joint has no acceleration limit.
+double position_braking(const JointLimitOptions& limits, int i) {
+  return limits.acceleration.size() > i
+             ? 0.5 * limits.acceleration_fraction * limits.acceleration[i]
+             : limits.braking;
+}
+
 void speed_bounds(const JointLimitOptions& limits, int i, double q, double fraction, double margin,
                   double& v_lo, double& v_hi, bool restore = false, double others_time = 0.0) {
   v_hi = std::numeric_limits<double>::infinity();
@@ -405,11 +414,7 @@ void speed_bounds(const JointLimitOptions& limits, int i, double q, double fract
   }
   const double fastest_return = v_hi;
   if (limits.upper.size() > i && std::isfinite(limits.upper[i])) {
-    // Braking planned at half the deceleration the bounds allow: the rest is margin for a
-    // controller model that is not the plant's.
-    const bool has_accel = limits.acceleration.size() > i;
-    const double braking =
-        has_accel ? 0.5 * limits.acceleration_fraction * limits.acceleration[i] : limits.braking;
+    const double braking = position_braking(limits, i);
     const double room_up = limits.upper[i] - margin - q;
     const double room_down = q - limits.lower[i] - margin;
     v_hi = std::min(v_hi, std::sqrt(2.0 * braking * std::max(0.0, room_up)));
@@ -455,8 +460,7 @@ void joint_acceleration_bounds(const Model& model, const JointLimitOptions& limi
   int slowest = -1;
   const bool coupled = limits.acceleration.size() == model.nq();
   for (int i = 0; coupled && i < model.nq(); ++i) {
-    const double braking = 0.5 * limits.acceleration_fraction * limits.acceleration[i];
-    const double time = std::abs(v[i]) / braking;
+    const double time = std::abs(v[i]) / position_braking(limits, i);
     if (time > first) {
       second = first;
       first = time;
@@ -592,6 +596,17 @@ void override_task(const Model& model, const ControllerOptions& options, Control
   data.tau += data.tau_override;
 }
 
+// The largest s ∈ [0, 1] for q̈ = accel_base + s·accel_step that keeps every joint within its
+// acceleration bounds, or, where accel_base is already outside them, no farther out.
+double share_within_bounds(const Model& model, const ControllerData& data) {
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < model.nq(); ++i) {
+    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i],
+                    data.accel_bound_hi[i], lo, hi);
+  }
+  return lo <= hi ? hi : 0.0;
+}
+
 // The task's torque beyond h + g and beyond its cancellation of J̇_P q̇ scaled towards the
 // largest s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, to no less
 // than `floor`, by `weight` (the cancellation is never scaled: scaled, it left (1 − s) J̇_P q̇,
@@ -611,12 +626,7 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
   data.llt.solveInPlace(data.accel_step);
   data.accel_base = data.tau_external + data.tau_task_bias;
   data.llt.solveInPlace(data.accel_base);
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < model.nq(); ++i) {
-    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i],
-                    data.accel_bound_hi[i], lo, hi);
-  }
-  const double share = std::max(floor, hi);  // s = 0 keeps every bound
+  const double share = std::max(floor, share_within_bounds(model, data));  // s = 0 keeps them
   const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
   data.tau_task = h_plus_g + data.tau_task_bias + scale * data.tau_step;
 }
@@ -652,13 +662,7 @@ void brake_in_null_space(const Model& model, ControllerData& data, const Eigen::
   // brake asks the others for many times their limits (held/wrist_crush.yaml: 50-70 rad/s²; near
   // q2 = 0, where joints 1 and 3 counter-rotate almost freely, 200 rad/s² and a velocity reflex
   // of joint 3). What the brake then leaves undone the override does.
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < model.nq(); ++i) {
-    narrow_no_worse(data.accel_base[i], data.accel_step[i], data.accel_bound_lo[i],
-                    data.accel_bound_hi[i], lo, hi);
-  }
-  if (!(lo <= hi)) return;
-  data.accel_step *= hi;
+  data.accel_step *= share_within_bounds(model, data);
   data.tau_brake.noalias() = a * data.accel_step;
   data.tau_base += data.tau_brake;
   data.accel_base += data.accel_step;
