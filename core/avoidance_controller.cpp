@@ -631,6 +631,47 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
   data.tau_task = h_plus_g + data.tau_task_bias + scale * data.tau_step;
 }
 
+// Safety priority, the yield before the task in the joint acceleration bounds: with q̈ = a_0 +
+// s_t·a_T + s_y·a_Y (a_0 of τ̂_ext and the J̇_P q̇ cancellation, a_T of the task's torque beyond
+// them, a_Y of the yield's), the largest s_y ∈ [0, 1] for which some s_t ∈ [floor, 1] keeps
+// every joint within its bounds (a joint a_0 alone takes outside them may stay where a_0 has it),
+// found by bisection (the feasible s_y form an interval: the (s_t, s_y) keeping them are convex),
+// then the largest such s_t, which scales the task (the task hierarchy with the limits on top of
+// Flacco, De Luca & Khatib 2015, §IV, with the yield ranked above the task). Returns whether the
+// task was scaled: not where the whole yield fits beside the whole task, nor where even s_y = 0
+// leaves no s_t.
+bool yield_before_task(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
+                       double floor) {
+  const int n = model.nq();
+  data.tau_step = data.tau_task - h_plus_g - data.tau_task_bias;
+  JointVector task = data.tau_step, yield = data.tau_direct, rest = data.tau_external;
+  data.llt.solveInPlace(task);
+  data.llt.solveInPlace(yield);
+  rest += data.tau_task_bias;
+  data.llt.solveInPlace(rest);
+  double t_lo = 0.0, t_hi = 1.0;  // the s_t interval at the s_y last asked about
+  const auto task_fits = [&](double s_y) {
+    t_lo = floor;
+    t_hi = 1.0;
+    for (int i = 0; i < n; ++i) {
+      narrow(rest[i] + s_y * yield[i], task[i], std::min(data.accel_bound_lo[i], rest[i]),
+             std::max(data.accel_bound_hi[i], rest[i]), t_lo, t_hi);
+    }
+    return t_lo <= t_hi;
+  };
+  if (task_fits(1.0) && t_hi >= 1.0) return false;
+  if (!task_fits(0.0)) return false;
+  double fits = 0.0, fails = 1.0;
+  if (task_fits(1.0)) fits = 1.0;
+  for (int k = 0; k < 40 && fails - fits > 1e-9; ++k) {
+    const double mid = 0.5 * (fits + fails);
+    (task_fits(mid) ? fits : fails) = mid;
+  }
+  task_fits(fits);
+  data.tau_task = h_plus_g + data.tau_task_bias + t_hi * data.tau_step;
+  return true;
+}
+
 // Saturation in the null space (Flacco et al. 2015): where the task and damping alone take a
 // joint outside its acceleration bounds (a joint coasting towards a velocity or position
 // limit), the null-space acceleration Z c (Z the basis of null(J_P)) that brings those joints
@@ -759,6 +800,11 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
       scale_task_to_bounds(model, data, h_plus_g, data.activation, options.priority.task_share);
     }
     yield_avoidance(model, options, data, v, h_plus_g);
+    if (options.priority.yield_task_floor < 1.0 &&
+        yield_before_task(model, data, h_plus_g, options.priority.yield_task_floor)) {
+      data.tau_direct.setZero();
+      yield_avoidance(model, options, data, v, h_plus_g);  // against the task it now has
+    }
   } else if (options.priority.priority == Priority::kStrict &&
              options.limits.recovery_share < 1.0 &&
              (data.position_error.norm() > options.max_position_error ||

@@ -53,7 +53,12 @@
 // give; the task torque's share that pushes the most activated link towards its obstacle is
 // removed (a 1-D priority inversion), the rest of the task's torque is scaled towards the joint
 // acceleration bounds (to no less than priority.task_share, blended in by λ) so that the bounds
-// leave the yield room, and the task is handed back as λ falls. The
+// leave the yield room, and the task is handed back as λ falls. The yield then takes the joint
+// acceleration bounds before the task: the task keeps the largest share of that torque which
+// leaves the yield the most of its acceleration, to no less than priority.yield_task_floor, and
+// the yield is solved again against it (with the task first, a task whose damping of the
+// yielding end effector filled a joint's bounds left no scale of the yield within them, and the
+// yield was switched off as the obstacle closed in: held/forearm_yield_first.yaml). The
 // activation-weighted blend of a task hierarchy follows Dietrich, Wimböck, Albu-Schäffer &
 // Hirzinger, "Integration of reactive, torque-based self-collision avoidance into a task
 // hierarchy", IEEE T-RO 28(6), 2012; the acceleration-level unilateral constraint, Mansard, Khatib
@@ -116,7 +121,7 @@ struct JointLimitOptions {
   /// Strict priority, while the task recovers from a push (its error beyond max_position_error
   /// or max_orientation_error): its torque beyond h + g is scaled down as far as the joint
   /// acceleration bounds need, to no less than this share; 1: never scaled. (Under safety
-  /// priority PriorityOptions::task_share acts while yielding.)
+  /// priority PriorityOptions::task_share and yield_task_floor act while yielding.)
   double recovery_share = 0.5;
 };
 
@@ -144,6 +149,9 @@ struct PriorityOptions {
   /// The least share of the task's torque (beyond h + g) kept while yielding, where the joint
   /// bounds would leave it less (scaled in by λ); 1: the task is never scaled.
   double task_share = 0.5;
+  /// The least share of the task's torque (as task_share left it) kept where the yield takes the
+  /// joint acceleration bounds first; 1: the yield gets only the room the task leaves.
+  double yield_task_floor = 0.15;
 };
 
 struct ControllerOptions {

@@ -473,6 +473,9 @@ void read_avoidance(MapReader& top, Scenario& s) {
   priority.task_share = r.number(
       "yield_task_share", priority.task_share, [](double x) { return x >= 0 && x <= 1; },
       "a share in [0, 1] (1: the task is never scaled)");
+  priority.yield_task_floor = r.number(
+      "yield_task_floor", priority.yield_task_floor, [](double x) { return x >= 0 && x <= 1; },
+      "a share in [0, 1] (1: the yield gets only the room the task leaves)");
   double& band = s.controller.projection.sign_band;
   band = r.number(
       "sign_band", band, [](double x) { return x >= 0 && x <= 1; }, "a cosine in [0, 1]");

@@ -278,9 +278,10 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 // yielding end effector back takes a joint past its acceleration bound, which leaves the joint
 // bounds no room for the yield, and the box touches (4.6 and 7.2 mm deep); with the task scaled
 // towards the bounds while the pair is activated (the default yield_task_share, 0.5) both modes
-// keep it more than 1.5 cm away within the limits. (In sweeps/poses_and_links_safety.yaml 43 and
-// 36 runs of 200 touch without it, and 2 and 2 break a velocity limit; 32 and 28 touch with it,
-// none breaks one.)
+// keep it more than 1.5 cm away within the limits. (The yield taking the bounds first, below,
+// is switched off with it: it would keep this box clear on its own. In
+// sweeps/poses_and_links_safety.yaml with yield_task_share 1, 27 and 23 runs of 200 touch and
+// 3 and 1 break a velocity limit; 19 and 15 touch with it, none breaks one.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("box_yield_room");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
@@ -289,6 +290,26 @@ TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
     EXPECT_GT(s.task_yield_time_s, 0.0);
   }
   scenario.controller.priority.task_share = 1.0;
+  scenario.controller.priority.yield_task_floor = 1.0;
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
+    EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
+}
+
+// A box at 21 cm/s at the forearm (link 5) under safety priority: while the arm yields, the
+// task's torque (its damping of the end effector the yield moves) fills the acceleration bounds
+// of joints 3 and 5; ranked before the yield there (yield_task_floor 1), it leaves the yield
+// nothing and the box touches (3.1 and 3.4 mm deep). With the yield taking the bounds first (the
+// default, the task kept at no less than 0.15 of its torque) both modes keep it more than 5 mm
+// away (10.2 and 6.3 mm), within the limits. (sweeps/poses_and_links_safety.yaml: 32 and 28 runs
+// of 200 touch with yield_task_floor 1, 19 and 15 with it; none breaks a limit either way.)
+TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
+  Scenario scenario = held("forearm_yield_first");
+  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
+    EXPECT_GT(s.min_clearance_m, 0.005);
+    EXPECT_GT(s.task_yield_time_s, 0.0);
+  }
+  scenario.controller.priority.yield_task_floor = 1.0;
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
     EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
 }

@@ -212,6 +212,9 @@ TEST_F(HostileInput, GeneratedHostileScenariosFailCleanly) {
   cases.push_back({"dt_zero.yaml", "simulation: {dt: 0}\n", "a step in (0, 0.01]"});
   cases.push_back({"rho0_equal_rho_min.yaml", "avoidance: {rho0: 0.01, rho_min: 0.01}\n",
                    "greater than rho_min"});
+  cases.push_back({"yield_task_floor.yaml",
+                   "avoidance: {priority: safety, yield_task_floor: 1.5}\n",
+                   "avoidance.yield_task_floor: expected a share in [0, 1]"});
   cases.push_back({"directory.yaml", "", ""});
   for (const Case& c : cases) {
     fs::path path = write(c.name, c.content);
