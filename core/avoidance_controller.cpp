@@ -146,6 +146,7 @@ ControllerData::ControllerData(const Model& model)
   const int n = model.nq();
   tau_previous = Eigen::VectorXd::Zero(n);
   tau_avoidance_previous = Eigen::VectorXd::Zero(n);
+  tau_direct_previous = Eigen::VectorXd::Zero(n);
   tau_posture = Eigen::VectorXd::Zero(n);
   tau_external = Eigen::VectorXd::Zero(n);
   tau_override = Eigen::VectorXd::Zero(n);
@@ -172,6 +173,7 @@ void reset_torque_history(const Model& model, const ControllerOptions& options,
                           ControllerData& data) {
   data.tau_previous = compute_gravity(model, data.dynamics, options.gravity);
   data.tau_avoidance_previous.setZero();
+  data.tau_direct_previous.setZero();
   data.tau_external.setZero();
   data.has_previous = false;
   data.active.clear();  // no distance rate carries over from before the start
@@ -839,7 +841,11 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     data.tau_base += data.tau_avoidance_previous;
     data.tau_step = data.tau_avoidance - data.tau_avoidance_previous;
   } else {
-    data.tau_step.noalias() = data.projector.transpose * data.tau_avoidance_previous;
+    // Last tick's torque as this tick's projector maps it: its null-space share re-projected,
+    // the yield's (J_nᵀ f, not a null-space torque) as it was.
+    data.accel_step = data.tau_avoidance_previous - data.tau_direct_previous;  // scratch
+    data.tau_step.noalias() = data.projector.transpose * data.accel_step;
+    data.tau_step += data.tau_direct_previous;
     data.tau_base += data.tau_step;
     data.tau_step = data.tau_avoidance - data.tau_step;
   }
@@ -847,6 +853,9 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   data.tau = data.tau_base + data.rate_scale * data.tau_step;
   data.tau_avoidance = data.tau - data.tau_task - data.tau_damping - data.tau_brake;
   data.tau_avoidance_previous = data.tau_avoidance;
+  // The yield's share of it: moved from last tick's by the same share r as the whole.
+  data.tau_direct_previous *= 1.0 - data.rate_scale;
+  data.tau_direct_previous += (data.rate_scale * data.limit_scale) * data.tau_direct;
   override_task(model, options, data, v, h_plus_g, dt);
   clamp_torque(model, options, data, dt);
 }

@@ -23,7 +23,10 @@
 // keeps every joint's acceleration, velocity and position bounds one horizon ahead; and a share
 // r ∈ [0, 1] of the way from the last tick's avoidance torque to the scaled one, the largest
 // that keeps the commanded torque within its limits and rate (what is left over, the final
-// clamp takes, as the FCI's rate limiter would). The bounds are those of Flacco, De Luca & Khatib,
+// clamp takes, as the FCI's rate limiter would). Last tick's torque is taken as this tick's
+// projector maps it: its null-space share re-projected, the safety yield's share (J_nᵀ f, not a
+// null-space torque) as it was (re-projected, the carried-over yield was bent into other joints:
+// held/crook_carry_over.yaml). The bounds are those of Flacco, De Luca & Khatib,
 // "Control of redundant robots under hard joint constraints: saturation in the null space", IEEE
 // T-RO 31(3), 2015, §III (position, velocity and acceleration limits turned into acceleration
 // bounds); where they saturate the critical joints one at a time, this controller scales the
@@ -259,6 +262,8 @@ struct ControllerData {
   /// reset_torque_history to the torque holding the arm at rest).
   Eigen::VectorXd tau_previous;
   Eigen::VectorXd tau_avoidance_previous;  ///< avoidance torque applied at the last tick, N·m
+  /// Its share from the safety yield, which the next tick does not re-project through N_Pᵀ.
+  Eigen::VectorXd tau_direct_previous;
   Eigen::VectorXd tau_posture;  ///< the posture task's torque this tick asked for, N·m (0: off)
   /// τ̂_ext, N·m: the torque the plant received beyond the last command, as the model sees it
   /// (contacts, model error), low-pass filtered; 0 until two ticks are seen.

@@ -276,12 +276,12 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 
 // A box at 12 cm/s at the upper arm (link 3) under safety priority: the task pulling the
 // yielding end effector back takes a joint past its acceleration bound, which leaves the joint
-// bounds no room for the yield, and the box touches (4.6 and 7.2 mm deep); with the task scaled
+// bounds no room for the yield, and the box touches (5.2 and 8.9 mm deep); with the task scaled
 // towards the bounds while the pair is activated (the default yield_task_share, 0.5) both modes
 // keep it more than 1.5 cm away within the limits. (The yield taking the bounds first, below,
 // is switched off with it: it would keep this box clear on its own. In
-// sweeps/poses_and_links_safety.yaml with yield_task_share 1, 27 and 23 runs of 200 touch and
-// 3 and 1 break a velocity limit; 19 and 15 touch with it, none breaks one.)
+// sweeps/poses_and_links_safety.yaml with yield_task_share 1, 27 and 22 runs of 200 touch and
+// 1 and 1 break a velocity limit; 18 and 15 touch with it, none breaks one.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("box_yield_room");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
@@ -298,10 +298,10 @@ TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
 // A box at 21 cm/s at the forearm (link 5) under safety priority: while the arm yields, the
 // task's torque (its damping of the end effector the yield moves) fills the acceleration bounds
 // of joints 3 and 5; ranked before the yield there (yield_task_floor 1), it leaves the yield
-// nothing and the box touches (3.1 and 3.4 mm deep). With the yield taking the bounds first (the
+// nothing and the box touches (3.0 and 3.4 mm deep). With the yield taking the bounds first (the
 // default, the task kept at no less than 0.15 of its torque) both modes keep it more than 5 mm
-// away (10.2 and 6.3 mm), within the limits. (sweeps/poses_and_links_safety.yaml: 32 and 28 runs
-// of 200 touch with yield_task_floor 1, 19 and 15 with it; none breaks a limit either way.)
+// away (9.9 and 6.4 mm), within the limits. (sweeps/poses_and_links_safety.yaml: 31 and 28 runs
+// of 200 touch with yield_task_floor 1, 18 and 15 with it; none breaks a limit either way.)
 TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
   Scenario scenario = held("forearm_yield_first");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
@@ -312,6 +312,20 @@ TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
   scenario.controller.priority.yield_task_floor = 1.0;
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
     EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
+}
+
+// A sphere at 10 cm/s into the crook between links 4 and 5 under safety priority (variant 52 of
+// sweeps/approach_directions_safety.yaml): both links yield at once and the torque rate binds.
+// The yield's torque J_nᵀ f is not a null-space torque: re-projected through N_Pᵀ with the rest
+// of last tick's avoidance torque before the rate-limited blend, the carried-over yield was bent
+// into other joints and the contact threw joint 6 to 1.002 of its velocity limit (projected).
+// Carried over as it was, both modes touch (the crook is where the yield cannot hold both links)
+// but keep every limit.
+TEST(Priority, TheYieldCarriedOverTheRateLimitIsNotReprojected) {
+  const Scenario scenario = held("crook_carry_over");
+  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
+  for (const RunSummary& s : ExpectTouchedWithinTheLimits(scenario))
+    EXPECT_EQ(s.limit_violation_steps, 0);
 }
 
 // A sphere at 20 cm/s into the elbow from the front: strict priority lets it touch; under safety

@@ -1,9 +1,10 @@
 # A box at 12 cm/s at link 3 (the upper arm) under safety priority: variant 111 of
 # scenarios/sweeps/poses_and_links_safety.yaml. The arm yields; with the task's torque scaled
 # towards the joint acceleration bounds while the pair is activated (yield_task_share 0.5, the
-# default) the box stays 21.3 and 19.6 mm away, within the limits; never scaled
-# (yield_task_share: 1), the task pulling the end effector back leaves the yield no room and the
-# box touches, 4.6 and 7.2 mm deep.
+# default) the box stays 21.2 and 19.1 mm away, within the limits (with the yield also taking the
+# bounds before the task, yield_task_floor, 23.7 and 22.0 mm); with neither (yield_task_share: 1,
+# yield_task_floor: 1), the task pulling the end effector back leaves the yield no room and the
+# box touches, 5.2 and 8.9 mm deep.
 name: box_yield_room
 robot:
   urdf: ../../../../assets/panda/panda.urdf

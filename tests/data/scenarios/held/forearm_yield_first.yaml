@@ -2,8 +2,8 @@
 # scenarios/sweeps/poses_and_links_safety.yaml. While the arm yields, the task's torque (its
 # damping of the end effector the yield moves) fills the acceleration bounds of joints 3 and 5;
 # ranked before the yield there (avoidance.yield_task_floor: 1), it leaves the yield nothing and
-# the box touches, 3.1 and 3.4 mm deep; with the yield taking the bounds first (the default, the
-# task kept at no less than 0.15 of its torque) the box stays 10.2 and 6.3 mm away, within the
+# the box touches, 3.0 and 3.4 mm deep; with the yield taking the bounds first (the default, the
+# task kept at no less than 0.15 of its torque) the box stays 9.9 and 6.4 mm away, within the
 # limits. Used by tests/app/held_task_run_test.cpp.
 name: forearm_yield_first
 robot:
