@@ -609,6 +609,22 @@ double share_within_bounds(const Model& model, const ControllerData& data) {
   return lo <= hi ? hi : 0.0;
 }
 
+// The task's torque beyond h + g and beyond its cancellation of J̇_P q̇ into data.tau_step, the
+// joint acceleration it gives into data.accel_step, and that of τ̂_ext with the cancellation (the
+// part no task scaling touches) into data.accel_base: what the task scalings below scale.
+void split_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
+  data.tau_step = data.tau_task - h_plus_g - data.tau_task_bias;
+  data.accel_step = data.tau_step;
+  data.llt.solveInPlace(data.accel_step);
+  data.accel_base = data.tau_external + data.tau_task_bias;
+  data.llt.solveInPlace(data.accel_base);
+}
+
+// The task with the part split_task put into data.tau_step scaled by s.
+void scale_task(ControllerData& data, const Eigen::VectorXd& h_plus_g, double s) {
+  data.tau_task = h_plus_g + data.tau_task_bias + s * data.tau_step;
+}
+
 // The task's torque beyond h + g and beyond its cancellation of J̇_P q̇ scaled towards the
 // largest s_T ∈ [0, 1] whose joint accelerations (with τ̂_ext) keep the joint bounds, to no less
 // than `floor`, by `weight` (the cancellation is never scaled: scaled, it left (1 − s) J̇_P q̇,
@@ -623,14 +639,9 @@ double share_within_bounds(const Model& model, const ControllerData& data) {
 // stay there, but the task must not take it farther.
 void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
                           double weight, double floor) {
-  data.tau_step = data.tau_task - h_plus_g - data.tau_task_bias;
-  data.accel_step = data.tau_step;
-  data.llt.solveInPlace(data.accel_step);
-  data.accel_base = data.tau_external + data.tau_task_bias;
-  data.llt.solveInPlace(data.accel_base);
+  split_task(data, h_plus_g);
   const double share = std::max(floor, share_within_bounds(model, data));  // s = 0 keeps them
-  const double scale = 1.0 - weight * (1.0 - std::min(1.0, share));
-  data.tau_task = h_plus_g + data.tau_task_bias + scale * data.tau_step;
+  scale_task(data, h_plus_g, 1.0 - weight * (1.0 - std::min(1.0, share)));
 }
 
 // Safety priority, the yield before the task in the joint acceleration bounds: with q̈ = a_0 +
@@ -644,33 +655,31 @@ void scale_task_to_bounds(const Model& model, ControllerData& data, const Eigen:
 // leaves no s_t.
 bool yield_before_task(const Model& model, ControllerData& data, const Eigen::VectorXd& h_plus_g,
                        double floor) {
-  const int n = model.nq();
-  data.tau_step = data.tau_task - h_plus_g - data.tau_task_bias;
-  JointVector task = data.tau_step, yield = data.tau_direct, rest = data.tau_external;
-  data.llt.solveInPlace(task);
+  split_task(data, h_plus_g);
+  const Eigen::VectorXd& task = data.accel_step;
+  const Eigen::VectorXd& rest = data.accel_base;
+  JointVector yield = data.tau_direct;
   data.llt.solveInPlace(yield);
-  rest += data.tau_task_bias;
-  data.llt.solveInPlace(rest);
-  double t_lo = 0.0, t_hi = 1.0;  // the s_t interval at the s_y last asked about
+  double t_hi = 1.0;  // the largest s_t at the s_y last asked about
   const auto task_fits = [&](double s_y) {
-    t_lo = floor;
+    double t_lo = floor;
     t_hi = 1.0;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < model.nq(); ++i) {
       narrow(rest[i] + s_y * yield[i], task[i], std::min(data.accel_bound_lo[i], rest[i]),
              std::max(data.accel_bound_hi[i], rest[i]), t_lo, t_hi);
     }
     return t_lo <= t_hi;
   };
-  if (task_fits(1.0) && t_hi >= 1.0) return false;
+  const bool whole = task_fits(1.0);
+  if (whole && t_hi >= 1.0) return false;
   if (!task_fits(0.0)) return false;
-  double fits = 0.0, fails = 1.0;
-  if (task_fits(1.0)) fits = 1.0;
+  double fits = whole ? 1.0 : 0.0, fails = 1.0;
   for (int k = 0; k < 40 && fails - fits > 1e-9; ++k) {
     const double mid = 0.5 * (fits + fails);
     (task_fits(mid) ? fits : fails) = mid;
   }
   task_fits(fits);
-  data.tau_task = h_plus_g + data.tau_task_bias + t_hi * data.tau_step;
+  scale_task(data, h_plus_g, t_hi);
   return true;
 }
 

@@ -150,6 +150,12 @@ std::vector<RunSummary> ExpectClearWithinTheLimits(const Scenario& scenario) {
   return ExpectWithinTheLimits(scenario, false);
 }
 
+// In both modes the obstacle touches (the limits unchecked: the run of a mechanism switched off).
+void ExpectTouchedInBothModes(const Scenario& scenario) {
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
+    EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
+}
+
 // A run that broke a velocity limit, and stopped on it.
 void ExpectVelocityReflex(const RunSummary& s) {
   EXPECT_GT(*s.max_joint_speed_ratio, 1.0);
@@ -291,8 +297,7 @@ TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   }
   scenario.controller.priority.task_share = 1.0;
   scenario.controller.priority.yield_task_floor = 1.0;
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
-    EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
+  ExpectTouchedInBothModes(scenario);
 }
 
 // A box at 21 cm/s at the forearm (link 5) under safety priority: while the arm yields, the
@@ -310,8 +315,7 @@ TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
     EXPECT_GT(s.task_yield_time_s, 0.0);
   }
   scenario.controller.priority.yield_task_floor = 1.0;
-  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
-    EXPECT_GT(run(scenario, mode).contact_steps, 0) << core::mode_name(mode);
+  ExpectTouchedInBothModes(scenario);
 }
 
 // A sphere at 10 cm/s into the crook between links 4 and 5 under safety priority (variant 52 of
