@@ -12,6 +12,8 @@
 #include <future>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
+
 #include "app/report/json_util.hpp"
 #include "app/sim/closed_loop.hpp"
 #include "app/sim/csv_number.hpp"
@@ -104,6 +106,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Scenario& scenari
   doc["saturated_steps"] = s.saturated_steps;
   put_limits(doc, s);
   doc["min_quality"] = optional(s.min_quality);
+  doc["min_task_sigma"] = s.min_task_sigma;
   doc["duration_s"] = s.duration_s;
   doc["steps"] = s.steps;
   doc["avoidance_start_time_s"] = optional(s.avoidance_start_time_s);
@@ -345,6 +348,16 @@ class RunRecorder {
   PostureRecovery posture_;  // the return to q_d (1°)
 };
 
+// σ_min of the 6×n task Jacobian: the square root of J_P J_Pᵀ's smallest eigenvalue (6×6, no
+// allocation).
+double task_sigma_min(const Eigen::MatrixXd& j) {
+  Eigen::Matrix<double, 6, 6> gram;
+  gram.noalias() = j * j.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(gram,
+                                                                         Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
+}
+
 const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoop& loop) {
   const core::ControllerData& control = loop.control();
   const double clearance = loop.clearance();
@@ -372,6 +385,7 @@ const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoo
   summary_.ee_pos_drift_max_m =
       std::max(summary_.ee_pos_drift_max_m, control.position_error.norm());
   summary_.ee_rot_drift_max_rad = std::max(summary_.ee_rot_drift_max_rad, control.rotation_error);
+  summary_.min_task_sigma = std::min(summary_.min_task_sigma, task_sigma_min(control.j_p));
   const core::LinkAvoidance* nearest = record_avoidance(t, control);
   if (task_.enabled()) record_tracking(k, t, control.tracking);
   return nearest;

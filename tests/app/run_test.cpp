@@ -11,7 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <Eigen/SVD>
+
 #include "app/sim/run.hpp"
+#include "core/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {
@@ -182,6 +185,56 @@ TEST(Fig5, OutputsHaveTheDocumentedShape) {
   }
   EXPECT_EQ(rows, 800);
   fs::remove_all(dir);
+}
+
+// σ_min(J_P) by an independent SVD of the end-effector Jacobian at q.
+double task_sigma(const Scenario& scenario, const Eigen::VectorXd& q) {
+  core::Data d(scenario.model);
+  core::forward_kinematics(scenario.model, d, q);
+  Eigen::MatrixXd j(6, scenario.model.nq());
+  core::link_jacobian(scenario.model, d, scenario.model.link_index(scenario.robot.ee), j);
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(j).singularValues().minCoeff();
+}
+
+// min_task_sigma is the smallest singular value of J_P over the ticks: at most that of every
+// logged sample (Jacobi SVD of J_P at the logged q) and, the arm moving slowly between samples,
+// within 1 % of their smallest. Held at Fig. 5's pose it is far from 0; held with joint 2 at 0
+// (joints 1 and 3 aligned) and joint 3 at -1.5 rad, a singular pose of the kind near which the
+// joint limits break on held-out sweeps (README, "Batches and sweeps"), it is below 0.01.
+TEST(Summary, MinTaskSigmaIsTheTaskJacobiansSmallestSingularValue) {
+  const fs::path dir = temp_dir("sigma");
+  RunOptions options;
+  options.out_dir = dir;
+  const RunSummary s = run_scenario(fig5(), AvoidanceMode::kProjected, options);
+  std::ifstream in(dir / "timeseries.csv");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::vector<std::vector<std::string>> q;
+  for (int i = 1; i <= 7; ++i)
+    q.push_back(test::csv_column(text.str(), "q" + std::to_string(i)));
+  double logged = INFINITY;
+  for (size_t row = 0; row < q[0].size(); ++row) {
+    Eigen::VectorXd qi(7);
+    for (int i = 0; i < 7; ++i)
+      qi[i] = std::stod(q[i][row]);
+    logged = std::min(logged, task_sigma(fig5(), qi));
+  }
+  EXPECT_LE(s.min_task_sigma, logged + 1e-9);
+  EXPECT_GT(s.min_task_sigma, 0.99 * logged);
+  EXPECT_GT(s.min_task_sigma, 0.05);
+  const nlohmann::json summary = nlohmann::json::parse(read(dir / "summary.json"));
+  EXPECT_DOUBLE_EQ(summary["min_task_sigma"].get<double>(), s.min_task_sigma);
+  fs::remove_all(dir);
+
+  Scenario shoulder = fig5();
+  shoulder.robot.q0 << 0.4, 0.0, -1.5, -1.9, 0.9, 2.1, -0.5;
+  shoulder.simulation.duration = 0.2;
+  shoulder.obstacles.clear();
+  const double at_start = task_sigma(shoulder, shoulder.robot.q0);
+  ASSERT_LT(at_start, 0.01);
+  const RunSummary near = run_scenario(shoulder, AvoidanceMode::kProjected, {});
+  EXPECT_LE(near.min_task_sigma, at_start + 1e-9);
+  EXPECT_GT(near.min_task_sigma, 0.9 * at_start);
 }
 
 // An obstacle that starts 2 cm deep in link 4: every mode runs to the end, the time series holds
