@@ -89,6 +89,12 @@ BatchCommands::BatchCommands(CLI::App& cli) {
   sweep_->add_option("--set", sweep_sets_,
                      "Override a key of the base scenario before it is checked, as run --set "
                      "does: KEY=VALUE (repeatable); the sweep's own parameters still set theirs");
+  sweep_
+      ->add_option("--seed", seed_,
+                   "Draw the random sample with this seed instead of the file's sample.seed: "
+                   "another sample of the same distribution (a held-out check); an error for "
+                   "a grid sweep")
+      ->check(CLI::Range(std::uint64_t{0}, (std::uint64_t{1} << 53) - 1));
   add_slurm_options(sweep_);
 
   merge_ = cli.add_subcommand(
@@ -179,11 +185,23 @@ int BatchCommands::run_sweep_command() const {
   std::vector<ScenarioOverride> overrides;
   for (const std::string& set : sweep_sets_)
     overrides.push_back(parse_override(set));
-  const Sweep sweep = load_sweep(sweep_file_, overrides);
+  Sweep sweep = load_sweep(sweep_file_, overrides);
+  if (seed_) {
+    if (!sweep.random) {
+      throw UsageError(sweep_file_ +
+                       ": --seed: the sweep's sample is a grid; only a random sample "
+                       "(sample: {type: random, count, seed}) has a seed");
+    }
+    sweep.seed = *seed_;
+  }
   const fs::path out = out_.empty() ? fs::path("out") / sweep.name : fs::path(out_);
   if (slurm_ > 0) {
     std::vector<std::string> command{"sweep", sweep_file_};
     if (timeseries_) command.push_back("--timeseries");
+    if (seed_) {
+      command.push_back("--seed");
+      command.push_back(std::to_string(*seed_));
+    }
     for (const std::string& set : sweep_sets_) {
       command.push_back("--set");
       command.push_back(set);
@@ -214,6 +232,7 @@ int BatchCommands::run_sweep_command() const {
   stop_if_interrupted(items, runs, results, std::cerr);
   const SummaryTable table = batch_table(items, runs, results, sweep_columns(sweep));
   nlohmann::ordered_json manifest = batch_manifest("sweep", sweep.name, items, runs, options.shard);
+  if (sweep.random) manifest["seed"] = sweep.seed;  // the file's, or --seed's
   write_batch_summary(out, table, manifest);
   write_sweep_reports(out, sweep.name, table, std::cout);
   return finish(table, out, false);

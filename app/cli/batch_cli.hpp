@@ -3,6 +3,7 @@
 // sweeps"). Part of the nsq executable, not of the library.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,6 +38,7 @@ class BatchCommands {
   std::vector<std::string> files_;
   std::string sweep_file_;
   std::vector<std::string> sweep_sets_;  ///< sweep --set KEY=VALUE, on the base scenario
+  std::optional<std::uint64_t> seed_;    ///< sweep --seed: a random sample's seed over the file's
   std::vector<std::string> merge_dirs_;
   std::vector<std::string> check_files_;
   std::string modes_;

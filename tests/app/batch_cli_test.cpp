@@ -247,6 +247,51 @@ TEST_F(BatchCli, SweepSetOverridesTheBaseScenario) {
             std::string::npos);
 }
 
+// --seed draws the random sample another seed gives, as if the file said it: the same rows as
+// the file with that seed written in (whose sample differs from the file's own), the seed in
+// batch.json and in the Slurm job; a grid sweep has no seed to replace.
+TEST_F(BatchCli, SweepSeedDrawsTheSampleOfAnotherSeed) {
+  const std::string rest =
+      "modes: [projected]\nsample: {type: random, count: 3, seed: SEED}\n"
+      "parameters:\n  speed: {from: 0.05, to: 0.2}\n";
+  auto with_seed = [&](const std::string& seed) {
+    std::string text = rest;
+    text.replace(text.find("SEED"), 4, seed);
+    return write_small_sweep(text);
+  };
+  std::string sweep = with_seed("2");
+  ASSERT_EQ(run_nsq("sweep " + sweep + " --jobs 2 --out " + (dir_ / "two").string()).status, 0);
+  sweep = with_seed("1");
+  ASSERT_EQ(run_nsq("sweep " + sweep + " --jobs 2 --out " + (dir_ / "one").string()).status, 0);
+  const auto seeded =
+      run_nsq("sweep " + sweep + " --seed 2 --jobs 2 --out " + (dir_ / "s").string());
+  ASSERT_EQ(seeded.status, 0) << seeded.output;
+  const std::string two = read(dir_ / "two" / "summary.csv");
+  const std::string one = read(dir_ / "one" / "summary.csv");
+  const std::string s = read(dir_ / "s" / "summary.csv");
+  EXPECT_EQ(test::csv_column(s, "sweep.speed"), test::csv_column(two, "sweep.speed"));
+  EXPECT_EQ(test::csv_column(s, "min_clearance_m"), test::csv_column(two, "min_clearance_m"));
+  EXPECT_NE(test::csv_column(s, "sweep.speed"), test::csv_column(one, "sweep.speed"));
+  EXPECT_NE(read(dir_ / "s" / "batch.json").find("\"seed\": 2"), std::string::npos);
+  EXPECT_NE(read(dir_ / "one" / "batch.json").find("\"seed\": 1"), std::string::npos);
+
+  const auto slurm =
+      run_nsq("sweep " + sweep + " --seed 2 --slurm 2 --out " + (dir_ / "job").string());
+  ASSERT_EQ(slurm.status, 0) << slurm.output;
+  EXPECT_NE(read(dir_ / "job" / "slurm.sh").find("--seed 2"), std::string::npos);
+
+  const std::string grid = write_small_sweep("modes: [projected]\nparameters:\n  speed: [0.1]\n");
+  const auto refused = run_nsq("sweep " + grid + " --seed 2 --out " + (dir_ / "grid").string());
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("sweep.yaml: --seed: the sweep's sample is a grid"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(dir_ / "grid"));
+  const auto negative = run_nsq("sweep " + sweep + " --seed -1 --out " + (dir_ / "neg").string());
+  EXPECT_EQ(negative.status, 2) << negative.output;
+  EXPECT_FALSE(fs::exists(dir_ / "neg"));
+}
+
 // The same sweep and batch in two clones at different paths, each run from its clone's root:
 // summary.csv holds the paths as given (relative), so every output file has the same bytes.
 TEST_F(BatchCli, TheSameSweepFromTwoClonesAtDifferentPathsGivesTheSameBytes) {
