@@ -42,9 +42,9 @@ struct RunSummary {
   long limit_scaled_steps = 0;                  ///< ticks where the limits scaled avoidance
   long override_steps = 0;  ///< ticks where the joint limits overrode the task (a push, a hit)
   std::optional<double> min_quality;
-  /// The smallest singular value of the end-effector task's Jacobian J_P over the ticks
-  /// (positions in m per rad, rotations in rad per rad): near 0 the task passed near a
-  /// singularity, where its joint accelerations grow as 1/σ.
+  /// The smallest singular value of the end-effector task's Jacobian J_P over the ticks (the
+  /// controller's model; positions in m per rad, rotations in rad per rad): near 0 the task
+  /// passed near a singularity, where its joint accelerations grow as 1/σ.
   double min_task_sigma = INFINITY;
   double duration_s = 0.0;
   long steps = 0;

@@ -200,7 +200,7 @@ double task_sigma(const Scenario& scenario, const Eigen::VectorXd& q) {
 // logged sample (Jacobi SVD of J_P at the logged q) and, the arm moving slowly between samples,
 // within 1 % of their smallest. Held at Fig. 5's pose it is far from 0; held with joint 2 at 0
 // (joints 1 and 3 aligned) and joint 3 at -1.5 rad, a singular pose of the kind near which the
-// joint limits break on held-out sweeps (README, "Batches and sweeps"), it is below 0.01.
+// joint limits break on held-out sweeps (README, "Sweeps nobody tuned"), it is below 0.01.
 TEST(Summary, MinTaskSigmaIsTheTaskJacobiansSmallestSingularValue) {
   const fs::path dir = temp_dir("sigma");
   RunOptions options;
