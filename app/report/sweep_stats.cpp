@@ -89,8 +89,9 @@ std::string limits_markdown(const std::vector<ModeAggregate>& aggregates) {
   out +=
       "| mode | runs | contact | reflex | task yielded | drift without contact median / p90 / max "
       "[mm] | drift all p90 / max [mm] | drift, task never yielded, max [mm] | speed / limit max | "
-      "accel / limit max | torque rate / limit max |\n";
-  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "accel / limit max | torque rate / limit max | min task σ (J_P) min / median | runs near a "
+      "singularity (σ < 0.02) / of them with a reflex |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const ModeAggregate& a : aggregates) {
     const Statistic& f = a.drift_without_contact_m;
     out += "| " + a.mode + " | " + std::to_string(a.runs - a.failed) + " | " +
@@ -101,7 +102,13 @@ std::string limits_markdown(const std::vector<ModeAggregate>& aggregates) {
            fixed("%.3f", 1e3 * a.ee_pos_drift_max_m.max) + " | " +
            fixed("%.3f", 1e3 * a.drift_without_yield_m.max) + " | " +
            fixed("%.3f", a.speed_ratio.max) + " | " + fixed("%.3f", a.accel_ratio.max) + " | " +
-           fixed("%.3f", a.torque_rate_ratio.max) + " |\n";
+           fixed("%.3f", a.torque_rate_ratio.max) + " | " +
+           (a.task_sigma.n > 0
+                ? fixed("%.4f", a.task_sigma.min) + " / " + fixed("%.4f", a.task_sigma.median) +
+                      " | " + std::to_string(a.near_singular_runs) + " / " +
+                      std::to_string(a.near_singular_reflex_runs)
+                : std::string("n/a | n/a")) +
+           " |\n";
   }
   return out;
 }
@@ -127,6 +134,7 @@ std::vector<RunMetrics> metrics_from_table(const SummaryTable& table) {
       m.max_joint_speed_ratio = cell_number(table.cell(r, "max_joint_speed_ratio")).value_or(0.0);
       m.max_joint_accel_ratio = cell_number(table.cell(r, "max_joint_accel_ratio")).value_or(0.0);
       m.max_torque_rate_ratio = cell_number(table.cell(r, "max_torque_rate_ratio")).value_or(0.0);
+      m.min_task_sigma = cell_number(table.cell(r, "min_task_sigma"));
     }
     runs.push_back(std::move(m));
   }
@@ -163,7 +171,7 @@ std::vector<ModeAggregate> aggregate_by_mode(const std::vector<RunMetrics>& runs
     ModeAggregate a;
     a.mode = mode;
     std::vector<double> clearance, force, impulse, drift, free_drift, held_drift, speed, accel,
-        rate;
+        rate, sigma;
     for (const RunMetrics* run : by_mode[mode]) {
       ++a.runs;
       if (!run->ok) {
@@ -178,6 +186,13 @@ std::vector<ModeAggregate> aggregate_by_mode(const std::vector<RunMetrics>& runs
       speed.push_back(run->max_joint_speed_ratio);
       accel.push_back(run->max_joint_accel_ratio);
       rate.push_back(run->max_torque_rate_ratio);
+      if (run->min_task_sigma) {
+        sigma.push_back(*run->min_task_sigma);
+        if (*run->min_task_sigma < kNearSingular) {
+          ++a.near_singular_runs;
+          if (run->reflex) ++a.near_singular_reflex_runs;
+        }
+      }
       clearance.push_back(run->min_clearance_m);
       force.push_back(run->peak_force_N);
       impulse.push_back(run->force_impulse_Ns);
@@ -192,6 +207,7 @@ std::vector<ModeAggregate> aggregate_by_mode(const std::vector<RunMetrics>& runs
     a.speed_ratio = describe_values(speed);
     a.accel_ratio = describe_values(accel);
     a.torque_rate_ratio = describe_values(rate);
+    a.task_sigma = describe_values(sigma);
     aggregates.push_back(a);
   }
   return aggregates;
@@ -233,7 +249,8 @@ std::string aggregate_csv(const std::vector<ModeAggregate>& aggregates) {
   }
   out +=
       ",reflex_runs,yield_runs,drift_without_contact_max,drift_without_yield_max,"
-      "speed_ratio_max,accel_ratio_max,torque_rate_ratio_max\n";
+      "speed_ratio_max,accel_ratio_max,torque_rate_ratio_max,task_sigma_min,task_sigma_median,"
+      "near_singular_runs,near_singular_reflex_runs\n";
   for (const ModeAggregate& a : aggregates) {
     out += a.mode + "," + std::to_string(a.runs) + "," + std::to_string(a.failed) + "," +
            std::to_string(a.contact_runs);
@@ -246,6 +263,13 @@ std::string aggregate_csv(const std::vector<ModeAggregate>& aggregates) {
            number(a.drift_without_contact_m.max) + "," + number(a.drift_without_yield_m.max) + "," +
            number(a.speed_ratio.max) + "," + number(a.accel_ratio.max) + "," +
            number(a.torque_rate_ratio.max);
+    if (a.task_sigma.n > 0) {
+      out += "," + number(a.task_sigma.min) + "," + number(a.task_sigma.median) + "," +
+             std::to_string(a.near_singular_runs) + "," +
+             std::to_string(a.near_singular_reflex_runs);
+    } else {
+      out += ",,,,";
+    }
     out += "\n";
   }
   return out;

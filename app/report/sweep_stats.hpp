@@ -4,6 +4,7 @@
 // unprojected): win rates and median ratios. Computed from summary.csv's rows, so that a merge
 // of shards gives the same numbers as the full run.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct RunMetrics {
   bool reflex = false;   ///< a real arm would have stopped (summary.json's `reflex`)
   bool yielded = false;  ///< the task yielded to avoidance (task_yield_time_s > 0)
   double max_joint_speed_ratio = 0.0, max_joint_accel_ratio = 0.0, max_torque_rate_ratio = 0.0;
+  /// summary.json's min_task_sigma (unset in a table written before it existed)
+  std::optional<double> min_task_sigma;
 };
 
 /// The rows of a summary table as metrics.
@@ -49,7 +52,14 @@ struct ModeAggregate {
   Statistic drift_without_contact_m;  ///< ee drift over the runs without contact
   Statistic drift_without_yield_m;    ///< ee drift over the runs in which the task never yielded
   Statistic speed_ratio, accel_ratio, torque_rate_ratio;  ///< the runs' largest limit ratios
+  /// The runs' min_task_sigma (the closest each came to a singularity of the held task), and how
+  /// many of the runs below kNearSingular reflexed.
+  Statistic task_sigma;
+  int near_singular_runs = 0, near_singular_reflex_runs = 0;
 };
+/// σ_min(J_P) below which a sweep's statistics count a run as having passed near a singularity
+/// (README, "Sweeps nobody tuned": on the held-out sweeps most reflexes are below it).
+inline constexpr double kNearSingular = 0.02;
 /// One aggregate per mode, in order of first appearance.
 std::vector<ModeAggregate> aggregate_by_mode(const std::vector<RunMetrics>& runs);
 

@@ -103,6 +103,35 @@ TEST(SweepReports, CsvAndMarkdownCarryTheNumbers) {
   EXPECT_NE(aggregate_csv(aggregate_by_mode(runs)).find("unprojected,6,1,1,5,"), std::string::npos);
 }
 
+// The closest each run came to a singularity of the held task: min / median of min_task_sigma
+// per mode, and the runs below kNearSingular (0.02) with how many of them reflexed; "n/a" for a
+// table written before the column existed.
+TEST(SweepReports, CountTheRunsNearASingularity) {
+  std::vector<RunMetrics> runs = hand_made();
+  const double sigma[] = {0.3, 0.01, 0.2, 0.005, 0.15, 0.1, 0.4, 0.4, 0.0, 0.019, 0.25, 0.3};
+  for (size_t i = 0; i < runs.size(); ++i)
+    runs[i].min_task_sigma = sigma[i];
+  runs[3].reflex = true;   // projected, b: below 0.02, reflexed
+  runs[10].reflex = true;  // unprojected, f: far from it
+  const std::vector<ModeAggregate> a = aggregate_by_mode(runs);
+  // unprojected: a 0.3, b 0.2, c 0.15, d 0.4, f 0.25 (e failed): min 0.15, median 0.25, none near.
+  EXPECT_EQ(a[0].task_sigma.n, 5);
+  EXPECT_DOUBLE_EQ(a[0].task_sigma.min, 0.15);
+  EXPECT_DOUBLE_EQ(a[0].task_sigma.median, 0.25);
+  EXPECT_EQ(a[0].near_singular_runs, 0);
+  // projected: 0.01, 0.005, 0.1, 0.4, 0.019, 0.3: three near, one of them with a reflex.
+  EXPECT_DOUBLE_EQ(a[1].task_sigma.min, 0.005);
+  EXPECT_DOUBLE_EQ(a[1].task_sigma.median, 0.0595);  // between 0.019 and 0.1
+  EXPECT_EQ(a[1].near_singular_runs, 3);
+  EXPECT_EQ(a[1].near_singular_reflex_runs, 1);
+  const PairedComparison c = compare_paired(runs, "projected", "unprojected");
+  const std::string markdown = sweep_markdown("hand", a, c);
+  EXPECT_NE(markdown.find("| 0.0050 / 0.0595 | 3 / 1 |\n"), std::string::npos) << markdown;
+  EXPECT_NE(aggregate_csv(a).find(",0.005,"), std::string::npos) << aggregate_csv(a);
+  const std::string old = sweep_markdown("hand", aggregate_by_mode(hand_made()), c);
+  EXPECT_NE(old.find("| n/a | n/a |"), std::string::npos) << old;
+}
+
 TEST(MetricsFromTable, ReadsTheSummaryColumns) {
   SummaryTable t;
   t.columns = {"status",
