@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -47,45 +46,6 @@ template <typename A, typename B>
       << b << "\na - b =\n"
       << (a - b);
   return ::testing::AssertionFailure() << out.str();
-}
-
-/// The cells of one CSV line: a cell in double quotes may hold commas, and "" in it is one quote
-/// (RFC 4180; summary.csv quotes the lists it holds, such as q0).
-inline std::vector<std::string> csv_cells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      cells.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
-/// The cells of one column of a CSV text (its first line the header), by name, in row order;
-/// none where no column has that name.
-inline std::vector<std::string> csv_column(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = csv_cells(line);
-  const auto found = std::find(header.begin(), header.end(), name);
-  std::vector<std::string> cells;
-  if (found == header.end()) return cells;
-  const size_t index = static_cast<size_t>(found - header.begin());
-  while (std::getline(in, line)) {
-    const std::vector<std::string> row = csv_cells(line);
-    if (index < row.size()) cells.push_back(row[index]);
-  }
-  return cells;
 }
 
 /// A configuration drawn uniformly within [lower, upper] (seeded generator).

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "csv_support.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {

@@ -15,6 +15,7 @@
 #include "core/kinematics.hpp"
 #include "core/model_perturbation.hpp"
 #include "core/nullspace_projector.hpp"
+#include "csv_support.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {

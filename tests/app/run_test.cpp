@@ -15,6 +15,7 @@
 
 #include "app/sim/run.hpp"
 #include "core/kinematics.hpp"
+#include "csv_support.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {

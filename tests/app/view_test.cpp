@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/report/summary_table.hpp"
 #include "core/kinematics.hpp"
 #include "core/urdf_loader.hpp"
 #include "test_support.hpp"
@@ -24,20 +25,16 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_nsq;
 
-// A CSV of numbers as columns by name.
+// A CSV of numbers as columns by name (parse_csv, the project's reader).
 std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
   std::ifstream in(path);
-  std::string line, cell;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream header(line);
-  while (std::getline(header, cell, ','))
-    names.push_back(cell);
+  std::stringstream text;
+  text << in.rdbuf();
+  const SummaryTable table = parse_csv(text.str(), path.string());
   std::map<std::string, std::vector<double>> columns;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    for (size_t i = 0; std::getline(row, cell, ','); ++i)
-      columns[names.at(i)].push_back(std::strtod(cell.c_str(), nullptr));
+  for (const std::vector<std::string>& row : table.rows) {
+    for (size_t i = 0; i < row.size(); ++i)
+      columns[table.columns[i]].push_back(std::strtod(row[i].c_str(), nullptr));
   }
   return columns;
 }
