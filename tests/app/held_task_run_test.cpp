@@ -151,6 +151,16 @@ std::vector<RunSummary> ExpectClearWithinTheLimits(const Scenario& scenario) {
   return ExpectWithinTheLimits(scenario, false);
 }
 
+// A scenario under safety priority in which, in both modes, the task yields and the arm keeps
+// the obstacle more than `clearance` away, within its limits.
+void ExpectYieldingClearOf(const Scenario& scenario, double clearance) {
+  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
+    EXPECT_GT(s.min_clearance_m, clearance);
+    EXPECT_GT(s.task_yield_time_s, 0.0);
+  }
+}
+
 // In both modes the obstacle touches (the limits unchecked: the run of a mechanism switched off).
 void ExpectTouchedInBothModes(const Scenario& scenario) {
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
@@ -291,11 +301,7 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 // 1 and 1 break a velocity limit; 18 and 15 touch with it, none breaks one.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("box_yield_room");
-  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
-  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
-    EXPECT_GT(s.min_clearance_m, 0.015);
-    EXPECT_GT(s.task_yield_time_s, 0.0);
-  }
+  ExpectYieldingClearOf(scenario, 0.015);
   scenario.controller.priority.task_share = 1.0;
   scenario.controller.priority.yield_task_floor = 1.0;
   ExpectTouchedInBothModes(scenario);
@@ -310,11 +316,7 @@ TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
 // of 200 touch with yield_task_floor 1, 18 and 15 with it; none breaks a limit either way.)
 TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
   Scenario scenario = held("forearm_yield_first");
-  ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
-  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
-    EXPECT_GT(s.min_clearance_m, 0.005);
-    EXPECT_GT(s.task_yield_time_s, 0.0);
-  }
+  ExpectYieldingClearOf(scenario, 0.005);
   scenario.controller.priority.yield_task_floor = 1.0;
   ExpectTouchedInBothModes(scenario);
 }
