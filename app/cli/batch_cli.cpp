@@ -94,7 +94,7 @@ BatchCommands::BatchCommands(CLI::App& cli) {
                    "Draw the random sample with this seed instead of the file's sample.seed: "
                    "another sample of the same distribution (a held-out check); an error for "
                    "a grid sweep")
-      ->check(CLI::Range(std::uint64_t{0}, (std::uint64_t{1} << 53) - 1));
+      ->check(CLI::Range(std::uint64_t{0}, kMaxSeed));
   add_slurm_options(sweep_);
 
   merge_ = cli.add_subcommand(

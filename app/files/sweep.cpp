@@ -323,7 +323,8 @@ void read_sample(MapReader& top, Sweep& sweep) {
         "count", 0, [](double x) { return x >= 1 && x <= kMaxVariants && x == std::floor(x); },
         "a whole number in [1, " + std::to_string(kMaxVariants) + "]"));
     sweep.seed = static_cast<std::uint64_t>(s.number(
-        "seed", 0, [](double x) { return x >= 0 && x < 0x1.0p53 && x == std::floor(x); },
+        "seed", 0,
+        [](double x) { return x >= 0 && x <= static_cast<double>(kMaxSeed) && x == std::floor(x); },
         "a whole number >= 0"));
   }
   s.finish();

@@ -86,10 +86,14 @@ struct Sweep {
   std::optional<core::Priority> priority;
   bool random = false;             ///< a random sample instead of the full grid
   int count = 0;                   ///< random: how many variants
-  std::uint64_t seed = 0;          ///< random: std::mt19937_64's seed
+  std::uint64_t seed = 0;          ///< random: std::mt19937_64's seed, at most kMaxSeed
   std::vector<SweepRange> ranges;  ///< in SweepParameter order
   std::shared_ptr<StartClearanceScenes> clearance_scenes;  ///< set by load_sweep
 };
+
+/// The largest seed of a random sample (sample.seed, nsq sweep --seed): seeds are read as
+/// numbers, which hold every whole number below 2^53 exactly.
+inline constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 53) - 1;
 
 /// Reads and validates a sweep file and its base scenario; every listed value (and both ends
 /// of a random interval) is checked as the scenario reader would check it. Throws ScenarioError.

@@ -90,7 +90,8 @@ std::string limits_markdown(const std::vector<ModeAggregate>& aggregates) {
       "| mode | runs | contact | reflex | task yielded | drift without contact median / p90 / max "
       "[mm] | drift all p90 / max [mm] | drift, task never yielded, max [mm] | speed / limit max | "
       "accel / limit max | torque rate / limit max | min task σ (J_P) min / median | runs near a "
-      "singularity (σ < 0.02) / of them with a reflex |\n";
+      "singularity (σ < " +
+      fixed("%.2f", kNearSingular) + ") / of them with a reflex |\n";
   out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const ModeAggregate& a : aggregates) {
     const Statistic& f = a.drift_without_contact_m;
