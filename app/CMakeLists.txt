@@ -15,6 +15,7 @@ add_library(nsq_app
   sim/batch.cpp
   sim/interrupt.cpp
   sim/replay_log.cpp
+  sim/escape_search.cpp
   # files/: the files users write (strict YAML, scenarios, sweeps, expectations, K_q)
   files/yaml_reader.cpp
   files/scenario.cpp
@@ -50,7 +51,8 @@ target_compile_options(nsq_app PRIVATE ${NSQ_WARNINGS})
 target_compile_definitions(nsq_app PUBLIC NSQ_VERSION="${PROJECT_VERSION}"
   PRIVATE NSQ_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
-add_executable(nsq cli/main.cpp cli/batch_cli.cpp cli/quality_map_cli.cpp cli/view_cli.cpp)
+add_executable(nsq cli/main.cpp cli/batch_cli.cpp cli/quality_map_cli.cpp cli/view_cli.cpp
+  cli/escape_cli.cpp)
 target_link_libraries(nsq PRIVATE nsq::app CLI11::CLI11)
 target_compile_options(nsq PRIVATE ${NSQ_WARNINGS})
 if(NSQ_VIEWER_TEMPLATE)

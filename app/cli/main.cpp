@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/cli/batch_cli.hpp"
+#include "app/cli/escape_cli.hpp"
 #include "app/cli/inspect.hpp"
 #include "app/cli/quality_map_cli.hpp"
 #include "app/cli/view_cli.hpp"
@@ -100,6 +101,7 @@ struct Arguments {
   std::string plot_dir, plot_out;
   nsq::app::QualityMapArguments quality_map;
   nsq::app::ViewArguments view;
+  nsq::app::EscapeArguments escape;
 };
 
 CLI::App* add_inspect(CLI::App& cli, Arguments& a) {
@@ -269,6 +271,15 @@ int run_view(Arguments& a) {
   return nsq::app::run_view_subcommand(a.view);
 }
 
+// `nsq escape` (escape_cli.hpp).
+CLI::App* add_escape(CLI::App& cli, Arguments& a) {
+  return nsq::app::add_escape_command(cli, a.escape);
+}
+
+int run_escape(Arguments& a) {
+  return nsq::app::run_escape_command(a.escape);
+}
+
 // A subcommand: the function that registers it and its options, and the one that runs it.
 struct Subcommand {
   CLI::App* (*add)(CLI::App& cli, Arguments& arguments);
@@ -280,7 +291,7 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {add_inspect, run_inspect}, {add_validate, run_validate}, {add_run, run_run},
     {add_compare, run_compare}, {add_plot, run_plot},         {add_quality_map, run_quality_map},
-    {add_view, run_view},
+    {add_view, run_view},       {add_escape, run_escape},
 };
 
 // Runs `command`, turning each kind of error into its message on stderr and its exit status:

@@ -20,12 +20,6 @@ collision::TriangleMesh effective_mesh(const ObstacleSpec& obstacle) {
   return collision::convex_hull_mesh(obstacle.mesh);
 }
 
-Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
-  Eigen::Isometry3d pose = obstacle.pose;
-  pose.translation() = obstacle.motion.position(t, obstacle.pose.translation());
-  return pose;
-}
-
 WorldOptions world_options(const Scenario& scenario) {
   WorldOptions options;
   options.time_step = scenario.simulation.dt;
@@ -71,6 +65,19 @@ std::unique_ptr<collision::Scene> make_scene(const Scenario& scenario,
 }
 
 }  // namespace
+
+Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
+  Eigen::Isometry3d pose = obstacle.pose;
+  pose.translation() = obstacle.motion.position(t, obstacle.pose.translation());
+  return pose;
+}
+
+std::unique_ptr<collision::Scene> make_distance_scene(const Scenario& scenario) {
+  std::vector<collision::Shape> shapes;
+  for (const ObstacleSpec& obstacle : scenario.obstacles)
+    shapes.push_back(collision::Shape::from_mesh(effective_mesh(obstacle)));
+  return std::make_unique<collision::Scene>(scenario.model, shapes);
+}
 
 ClosedLoop::ClosedLoop(const Scenario& scenario, AvoidanceMode mode)
     : scenario_(scenario),

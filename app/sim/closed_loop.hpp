@@ -16,6 +16,13 @@
 
 namespace nsq::app {
 
+/// Obstacle `obstacle`'s pose at time t (s): its initial pose moved by its motion.
+Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t);
+
+/// The distance sensor's scene of `scenario` alone (the obstacles' effective meshes, as a run's
+/// scene has them), without a Bullet world. Throws collision::MeshError for unusable meshes.
+std::unique_ptr<collision::Scene> make_distance_scene(const Scenario& scenario);
+
 class ClosedLoop {
  public:
   /// Builds the world, the scene and the controller for `scenario` in `mode`, at the

@@ -1,4 +1,4 @@
-// The nsq command line: validate, run, compare, help, and their errors.
+// The nsq command line: validate, run, compare, escape, help, and their errors.
 
 #include <gtest/gtest.h>
 
@@ -66,8 +66,40 @@ TEST(Compare, UnknownModeIsAUsageError) {
   EXPECT_NE(result.output.find("sideways"), std::string::npos) << result.output;
 }
 
+TEST(Escape, SearchesOnlyTheVariantsThatTouchedAndWritesEscapeCsv) {
+  const fs::path dir = fs::temp_directory_path() / ("nsq_cli_escape_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sweep");
+  std::ofstream(dir / "sweep" / "summary.csv") << "scenario,mode,contact_steps\n"
+                                                  "approach_directions_safety_0000,projected,0\n"
+                                                  "approach_directions_safety_0053,projected,461\n";
+  const auto result = run_nsq(
+      "escape --sweep " + test::source_path("scenarios/sweeps/approach_directions_safety.yaml") +
+      " --touching " + (dir / "sweep").string() + " --iterations 2 --jobs 1 --out " +
+      (dir / "escape").string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  std::ifstream in(dir / "escape" / "escape.csv");
+  std::string header, row, extra;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_FALSE(std::getline(in, extra)) << "only the touching variant: " << extra;
+  EXPECT_EQ(header.rfind("scenario,approaches,start_time_s,still_clearance_m,", 0), 0u) << header;
+  EXPECT_EQ(row.rfind("approach_directions_safety_0053,true,", 0), 0u) << row;
+  fs::remove_all(dir);
+}
+
+TEST(Escape, AVariantBeyondTheSweepIsAUsageError) {
+  const auto result = run_nsq(
+      "escape --sweep " + test::source_path("scenarios/sweeps/approach_directions_safety.yaml") +
+      " --variants 3,108");
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("--variants: '108' is not a variant index (expected 0 to 107)"),
+            std::string::npos)
+      << result.output;
+}
+
 TEST(Help, EveryCommandHasHelp) {
-  for (const std::string command : {"", "inspect ", "validate ", "run ", "compare "}) {
+  for (const std::string command : {"", "inspect ", "validate ", "run ", "compare ", "escape "}) {
     const auto result = run_nsq(command + "--help");
     EXPECT_EQ(result.status, 0) << command;
     EXPECT_NE(result.output.find("Usage"), std::string::npos) << command << result.output;

@@ -1,0 +1,300 @@
+#include "app/sim/escape_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "app/sim/closed_loop.hpp"
+#include "collision/scene.hpp"
+#include "core/dynamics.hpp"
+#include "core/kinematics.hpp"
+
+namespace nsq::app {
+namespace {
+
+// A standard normal draw (Box–Muller on the top 53 bits of two draws): the same on every
+// standard library, unlike std::normal_distribution.
+double standard_normal(std::mt19937_64& rng) {
+  const double u1 = (static_cast<double>(rng() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+// The time after which no obstacle moves (a linear motion's stop; the run's end for the others).
+double last_motion_time(const Scenario& scenario) {
+  double last = 0.0;
+  for (const ObstacleSpec& o : scenario.obstacles) {
+    switch (o.motion.kind) {
+      case MotionKind::kStatic:
+        break;
+      case MotionKind::kLinear:
+        last = std::max(last, std::min(o.motion.stop_time, scenario.simulation.duration));
+        break;
+      case MotionKind::kWaypoints:
+        last = std::max(last, o.motion.times.empty() ? 0.0 : o.motion.times.back());
+        break;
+      case MotionKind::kSinusoid:
+        last = scenario.simulation.duration;
+        break;
+    }
+  }
+  return std::min(last, scenario.simulation.duration);
+}
+
+// The scene query of one arm configuration at one time: the least link–obstacle distance.
+class Clearance {
+ public:
+  explicit Clearance(const Scenario& scenario)
+      : scenario_(scenario),
+        scene_(make_distance_scene(scenario)),
+        data_(*scene_),
+        kinematics_(scenario.model),
+        links_(scenario.model.links.size()),
+        obstacles_(scenario.obstacles.size()) {
+    options_.cutoff = kCutoff;
+  }
+
+  // The least distance at (q, t), and the model link it is on in `link` (−1: none within the
+  // cutoff).
+  double at(const Eigen::VectorXd& q, double t, int& link) {
+    core::forward_kinematics(scenario_.model, kinematics_, q);
+    for (size_t l = 0; l < links_.size(); ++l)
+      links_[l] = core::link_pose(scenario_.model, kinematics_, static_cast<int>(l));
+    for (size_t o = 0; o < obstacles_.size(); ++o)
+      obstacles_[o] = obstacle_pose(scenario_.obstacles[o], t);
+    collision::compute_distances(*scene_, data_, links_, obstacles_, options_);
+    double least = kCutoff;
+    link = -1;
+    for (int index : data_.evaluated) {
+      const collision::LinkObstacleDistance& pair = data_.pairs[index];
+      if (pair.computed && pair.distance < least) {
+        least = pair.distance;
+        link = pair.link;
+      }
+    }
+    return least;
+  }
+
+ private:
+  static constexpr double kCutoff = 0.5;  // m: clearances beyond it are reported as this
+  const Scenario& scenario_;
+  std::unique_ptr<collision::Scene> scene_;
+  collision::SceneData data_;
+  collision::QueryOptions options_;
+  core::Data kinematics_;
+  std::vector<Eigen::Isometry3d> links_, obstacles_;
+};
+
+// 1/s: how fast a joint's speed is steered onto the bound it reaches (velocity_fraction of
+// the limit is not kept: this is the real limit, approached within a few hundredths of a second).
+constexpr double kSpeedGain = 20.0;
+
+struct Candidate {
+  Eigen::MatrixXd knots;  // (segments + 1) × n
+  EscapeResult figures;   // clearance, drift and ratios of its motion
+  double score = -std::numeric_limits<double>::infinity();
+};
+
+// Simulates one candidate motion from rest at q0 and fills its figures and score.
+class Rollout {
+ public:
+  Rollout(const Scenario& scenario, const EscapeOptions& options, double start, double end)
+      : scenario_(scenario),
+        options_(options),
+        start_(start),
+        end_(end),
+        clearance_(scenario),
+        dynamics_(scenario.model),
+        ee_(scenario.model.link_index(scenario.robot.ee)) {
+    core::forward_kinematics(scenario.model, dynamics_, scenario.robot.q0);
+    ee_start_ = core::link_pose(scenario.model, dynamics_, ee_).translation();
+  }
+
+  double clearance_at(const Eigen::VectorXd& q, double t) {
+    int link = -1;
+    return clearance_.at(q, t, link);
+  }
+
+  // Distances every `check_every` steps (and at the last).
+  void run(Candidate& c, int check_every) {
+    const core::Model& model = scenario_.model;
+    const PlantLimits& limits = scenario_.plant_limits;
+    const Eigen::VectorXd& effort = scenario_.controller.torque_limits;
+    const int n = model.nq();
+    const double h = options_.step;
+    const int steps = static_cast<int>(std::ceil((end_ - start_) / h));
+    const double segment = (end_ - start_) / options_.segments;
+    Eigen::VectorXd q = scenario_.robot.q0, v = Eigen::VectorXd::Zero(n), a(n), tau_last;
+    EscapeResult& f = c.figures;
+    f.clearance = std::numeric_limits<double>::infinity();
+    f.ee_drift = f.speed_ratio = f.accel_ratio = f.torque_ratio = f.torque_rate_ratio = 0.0;
+    for (int k = 0; k <= steps; ++k) {
+      const double t = start_ + k * h;
+      const double x = std::min((t - start_) / segment, static_cast<double>(options_.segments));
+      const int piece = std::min(static_cast<int>(x), options_.segments - 1);
+      const double w = x - piece;
+      a = (1.0 - w) * c.knots.row(piece).transpose() + w * c.knots.row(piece + 1).transpose();
+      // Velocity limits, and braking before the position limits at the acceleration limit:
+      // each joint's speed is steered towards what they allow at kSpeedGain, so that its
+      // acceleration (and the torque) stays continuous where it reaches them.
+      for (int i = 0; i < n; ++i) {
+        const double room_hi = std::max(0.0, limits.upper[i] - q[i]);
+        const double room_lo = std::max(0.0, q[i] - limits.lower[i]);
+        const double v_hi =
+            std::min(limits.velocity[i], std::sqrt(2.0 * limits.acceleration[i] * room_hi));
+        const double v_lo =
+            std::max(-limits.velocity[i], -std::sqrt(2.0 * limits.acceleration[i] * room_lo));
+        a[i] = std::clamp(a[i], kSpeedGain * (v_lo - v[i]), kSpeedGain * (v_hi - v[i]));
+        v[i] += a[i] * h;
+      }
+      q += v * h;
+      core::forward_kinematics(model, dynamics_, q);
+      const Eigen::VectorXd& tau = core::rnea(model, dynamics_, v, a, scenario_.simulation.gravity);
+      for (int i = 0; i < n; ++i) {
+        f.speed_ratio = std::max(f.speed_ratio, std::abs(v[i]) / limits.velocity[i]);
+        f.accel_ratio = std::max(f.accel_ratio, std::abs(a[i]) / limits.acceleration[i]);
+        if (effort.size() == n)
+          f.torque_ratio = std::max(f.torque_ratio, std::abs(tau[i]) / effort[i]);
+        if (k > 0 && limits.torque_rate.size() == n && limits.torque_rate[i] > 0) {
+          f.torque_rate_ratio = std::max(
+              f.torque_rate_ratio, std::abs(tau[i] - tau_last[i]) / h / limits.torque_rate[i]);
+        }
+      }
+      tau_last = tau;
+      f.ee_drift = std::max(
+          f.ee_drift, (core::link_pose(model, dynamics_, ee_).translation() - ee_start_).norm());
+      if (k % check_every == 0 || k == steps) {
+        int link = -1;
+        const double clearance = clearance_.at(q, t + h, link);
+        if (clearance < f.clearance) {
+          f.clearance = clearance;
+          f.closest_link = link;
+        }
+      }
+    }
+    // A motion beyond the accelerations, the torque or its rate is ranked by how far beyond.
+    const double reach = options_.hold_margin > 0.0 ? std::min(f.clearance, options_.hold_margin) -
+                                                          kHoldWeight * f.ee_drift
+                                                    : f.clearance;
+    c.score =
+        reach - 0.1 * (std::max(0.0, f.accel_ratio - 1.0) + std::max(0.0, f.torque_ratio - 1.0) +
+                       std::max(0.0, f.torque_rate_ratio - 1.0));
+  }
+
+ private:
+  const Scenario& scenario_;
+  const EscapeOptions& options_;
+  double start_, end_;
+  Clearance clearance_;
+  core::Data dynamics_;
+  int ee_;
+  Eigen::Vector3d ee_start_;
+};
+
+}  // namespace
+
+EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& options) {
+  const core::Model& model = scenario.model;
+  const int n = model.nq();
+  const PlantLimits& limits = scenario.plant_limits;
+  if (limits.acceleration.size() != n || limits.velocity.size() != n || limits.lower.size() != n ||
+      limits.upper.size() != n) {
+    throw std::invalid_argument(scenario.file +
+                                ": robot.limits.acceleration: expected an acceleration limit for "
+                                "every joint (the escape search keeps them; only the Panda's are "
+                                "known without the key)");
+  }
+  if (options.segments < 1 || options.population < 2 || options.elites < 1 ||
+      options.elites > options.population || options.iterations < 1 || !(options.step > 0) ||
+      options.check_every < 1) {
+    throw std::invalid_argument("search_escape: invalid options");
+  }
+  EscapeResult result;
+  // Where the still arm first comes within start_clearance.
+  Rollout probe(scenario, options, 0.0, 0.0);
+  const double last_motion = last_motion_time(scenario);
+  const double scan = 0.005;
+  double start = 0.0;
+  while (start <= last_motion &&
+         probe.clearance_at(scenario.robot.q0, start) > options.start_clearance)
+    start += scan;
+  const double end = std::min(scenario.simulation.duration, last_motion + options.settle);
+  result.start_time = start;
+  result.end_time = end;
+  result.approaches = start <= last_motion && start < end;
+  result.knots = Eigen::MatrixXd::Zero(options.segments + 1, n);
+  if (!result.approaches) {
+    result.still_clearance = result.clearance = probe.clearance_at(scenario.robot.q0, 0.0);
+    return result;
+  }
+  Rollout rollout(scenario, options, start, end);
+  Candidate still;
+  still.knots = Eigen::MatrixXd::Zero(options.segments + 1, n);
+  rollout.run(still, 1);
+  result.still_clearance = still.figures.clearance;
+  Candidate best = still;
+  int evaluations = 1;
+  // The distribution over the knots after the first (the first is 0: the arm starts from rest).
+  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(options.segments, n);
+  Eigen::MatrixXd spread(options.segments, n);
+  for (int s = 0; s < options.segments; ++s)
+    spread.row(s) = 0.7 * limits.acceleration.transpose();
+  std::mt19937_64 rng(options.seed);
+  std::vector<Candidate> population(options.population);
+  std::vector<int> order(options.population);
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    for (int c = 0; c < options.population; ++c) {
+      Candidate& candidate = population[c];
+      candidate.knots = Eigen::MatrixXd::Zero(options.segments + 1, n);
+      for (int s = 0; s < options.segments; ++s) {
+        for (int i = 0; i < n; ++i) {
+          const double draw = c == 0 ? mean(s, i)  // the mean itself is always a candidate
+                                     : mean(s, i) + spread(s, i) * standard_normal(rng);
+          candidate.knots(s + 1, i) =
+              std::clamp(draw, -limits.acceleration[i], limits.acceleration[i]);
+        }
+      }
+      rollout.run(candidate, options.check_every);
+      ++evaluations;
+    }
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + options.elites, order.end(),
+                      [&](int x, int y) { return population[x].score > population[y].score; });
+    if (population[order[0]].score > best.score) best = population[order[0]];
+    mean.setZero();
+    for (int e = 0; e < options.elites; ++e)
+      mean += population[order[e]].knots.bottomRows(options.segments);
+    mean /= options.elites;
+    spread.setZero();
+    for (int e = 0; e < options.elites; ++e) {
+      spread += (population[order[e]].knots.bottomRows(options.segments) - mean)
+                    .array()
+                    .square()
+                    .matrix();
+    }
+    spread = (spread / options.elites).array().sqrt().matrix();
+    for (int s = 0; s < options.segments; ++s)  // keeps the search from collapsing early
+      spread.row(s) += 0.05 * limits.acceleration.transpose();
+    if (options.hold_margin <= 0.0 && best.figures.escapes() &&
+        best.figures.clearance >= options.good_enough)
+      break;
+  }
+  rollout.run(best, 1);  // the figures of the best motion with a distance query at every step
+  const EscapeResult& f = best.figures;
+  result.clearance = f.clearance;
+  result.closest_link = f.closest_link;
+  result.ee_drift = f.ee_drift;
+  result.speed_ratio = f.speed_ratio;
+  result.accel_ratio = f.accel_ratio;
+  result.torque_ratio = f.torque_ratio;
+  result.torque_rate_ratio = f.torque_rate_ratio;
+  result.evaluations = evaluations;
+  result.knots = best.knots;
+  return result;
+}
+
+}  // namespace nsq::app

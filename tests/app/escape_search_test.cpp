@@ -1,0 +1,62 @@
+// The escape search (app/sim/escape_search.hpp): it finds no way out where none exists (an
+// obstacle driven onto joint 1's axis), finds the elbow's way out of the crook the controller
+// does not find (approach_directions_safety's variant 53), within every limit it reports, and is
+// never worse than holding still.
+
+#include "app/sim/escape_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include "app/files/sweep.hpp"
+#include "test_support.hpp"
+
+namespace nsq::app {
+namespace {
+
+TEST(EscapeSearch, FindsNoWayOutOfAnObstacleDrivenOntoJointOnesAxis) {
+  const Scenario scenario =
+      load_scenario(test::source_path("tests/data/scenarios/escape/into_the_base.yaml"));
+  EscapeOptions options;
+  options.iterations = 4;
+  const EscapeResult r = search_escape(scenario, options);
+  ASSERT_TRUE(r.approaches);
+  // The sphere ends centred on joint 1's axis inside link 1: 0.109 m deep at every joint-1 angle.
+  EXPECT_LT(r.still_clearance, -0.10);
+  EXPECT_LT(r.clearance, -0.10);
+  EXPECT_GE(r.clearance, r.still_clearance);
+  EXPECT_FALSE(r.escapes());
+  ASSERT_GE(r.closest_link, 0);
+  EXPECT_EQ(scenario.model.links[r.closest_link].name, "panda_link1");
+}
+
+TEST(EscapeSearch, FindsTheElbowsWayOutOfTheCrookWithinEveryLimit) {
+  const Sweep sweep =
+      load_sweep(test::source_path("scenarios/sweeps/approach_directions_safety.yaml"));
+  const Scenario variant = sweep_variant(sweep, sweep_points(sweep).at(53), 53);
+  const EscapeResult r = search_escape(variant);
+  ASSERT_TRUE(r.approaches);
+  EXPECT_LT(r.still_clearance, -0.02);  // held still, the sphere ends 30 mm inside the elbow
+  EXPECT_TRUE(r.escapes());
+  EXPECT_GT(r.clearance, 0.005);
+  EXPECT_LE(r.speed_ratio, 1.0);
+  EXPECT_LE(r.accel_ratio, 1.0 + 1e-9);
+  EXPECT_LE(r.torque_ratio, 1.0);
+  EXPECT_LE(r.torque_rate_ratio, 1.0);
+  EXPECT_GT(r.ee_drift, 0.0);  // the task is let go
+}
+
+TEST(EscapeSearch, RefusesAnArmWithoutAccelerationLimits) {
+  const Scenario scenario =
+      load_scenario(test::source_path("scenarios/approaches/gen3_elbow_sphere.yaml"));
+  try {
+    search_escape(scenario);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("gen3_elbow_sphere.yaml: robot.limits.acceleration"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace nsq::app
