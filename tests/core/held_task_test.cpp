@@ -289,7 +289,9 @@ TEST_F(HeldTask, OverrideReturnsAJointPushedNearItsPositionLimit) {
     const Eigen::VectorXd accel = compute_mass_matrix(model, d).llt().solve(
         data.tau - compute_nonlinear_effects(model, d, v));
     EXPECT_NEAR(accel[c.joint], c.returned, 1e-6);
-    if (c.returned == 0.0) EXPECT_EQ(data.tau_override.norm(), 0.0);
+    if (c.returned == 0.0) {
+      EXPECT_EQ(data.tau_override.norm(), 0.0);
+    }
   }
 }
 
@@ -492,7 +494,9 @@ TEST_F(HeldTask, SafetyActivationIsSmoothAndRemovesTheTaskPush) {
     pair.distance = rho;
     compute_control(model, ee, options, data, q, Eigen::VectorXd::Zero(7), {pair});
     const double lambda = data.active.at(0).activation;
-    if (rho >= options.priority.critical_distance) EXPECT_EQ(lambda, 0.0);
+    if (rho >= options.priority.critical_distance) {
+      EXPECT_EQ(lambda, 0.0);
+    }
     EXPECT_GE(lambda, previous);
     EXPECT_LE(lambda - previous, 0.16);  // C¹ smoothstep over 20 steps: at most 1.5/20 a step
     previous = lambda;
@@ -575,7 +579,9 @@ TEST_F(HeldTask, SafetyYieldAccelerationIsBoundedNearContact) {
     EXPECT_NEAR(normal_acceleration(model, q, data.tau, pair), options.priority.yield_acceleration,
                 1e-6)
         << rho;
-    if (rho == 0.001) EXPECT_GT(out.raw_force.norm(), 1000.0);
+    if (rho == 0.001) {
+      EXPECT_GT(out.raw_force.norm(), 1000.0);
+    }
   }
 }
 
