@@ -92,6 +92,24 @@ std::string number(double x, int precision = 4) {
   return out.str();
 }
 
+// The best motion's samples as CSV: t, q1…qn, dq1…dqn, clearance (%.9g).
+std::string trajectory_csv(const Scenario& scenario, const Eigen::MatrixXd& samples) {
+  const int n = scenario.model.nq();
+  std::ostringstream out;
+  out << "t";
+  for (int i = 1; i <= n; ++i)
+    out << ",q" << i;
+  for (int i = 1; i <= n; ++i)
+    out << ",dq" << i;
+  out << ",clearance\n" << std::setprecision(9);
+  for (Eigen::Index r = 0; r < samples.rows(); ++r) {
+    for (Eigen::Index c = 0; c < samples.cols(); ++c)
+      out << (c > 0 ? "," : "") << samples(r, c);
+    out << "\n";
+  }
+  return out.str();
+}
+
 std::string link_name(const Scenario& scenario, int link) {
   return link < 0 ? std::string("-") : scenario.model.links[link].name;
 }
@@ -120,6 +138,11 @@ CLI::App* add_escape_command(CLI::App& cli, EscapeArguments& a) {
                   "m: instead of the most clearance, the escape that keeps this much and moves "
                   "the end effector least")
       ->check(CLI::Range(0.0, 0.5));
+  cmd->add_option("--limit-fraction", a.limit_fraction,
+                  "The motions keep this fraction of the velocity and acceleration limits (the "
+                  "controller keeps 0.9)")
+      ->check(CLI::Range(0.05, 1.0))
+      ->capture_default_str();
   cmd->add_option("--iterations", a.iterations, "Cross-entropy iterations")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -133,6 +156,7 @@ int run_escape_command(const EscapeArguments& a) {
   options.start_clearance = a.start_clearance;
   options.iterations = a.iterations;
   options.hold_margin = a.hold;
+  options.limit_fraction = a.limit_fraction;
   options.seed = a.seed;
   std::vector<EscapeResult> results(scenarios.size());
   const int jobs =
@@ -166,7 +190,12 @@ int run_escape_command(const EscapeArguments& a) {
               << r.torque_rate_ratio << std::defaultfloat << "\n";
   }
   if (!a.out.empty()) {
-    fs::create_directories(a.out);
+    fs::create_directories(fs::path(a.out) / "trajectories");
+    for (size_t i = 0; i < scenarios.size(); ++i) {
+      if (results[i].trajectory.rows() == 0) continue;
+      write_file_atomically(fs::path(a.out) / "trajectories" / (scenarios[i].name + ".csv"),
+                            trajectory_csv(scenarios[i], results[i].trajectory));
+    }
     write_file_atomically(fs::path(a.out) / "escape.csv", to_csv(table));
     std::cout << "wrote " << (fs::path(a.out) / "escape.csv").string() << "\n";
   }

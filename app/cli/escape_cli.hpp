@@ -18,7 +18,8 @@ struct EscapeArguments {
   std::string out;                 ///< folder for escape.csv (default: none)
   int jobs = 0;                    ///< 0: the number of cores
   double start_clearance = 0.045;
-  double hold = 0.0;  ///< m, EscapeOptions::hold_margin
+  double hold = 0.0;            ///< m, EscapeOptions::hold_margin
+  double limit_fraction = 1.0;  ///< EscapeOptions::limit_fraction
   int iterations = 30;
   unsigned long long seed = 1;
 };

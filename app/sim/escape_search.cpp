@@ -92,6 +92,7 @@ class Clearance {
 // 1/s: how fast a joint's speed is steered onto the bound it reaches (velocity_fraction of
 // the limit is not kept: this is the real limit, approached within a few hundredths of a second).
 constexpr double kSpeedGain = 20.0;
+constexpr int kSampleSteps = 5;  // steps between the best motion's trajectory samples
 
 struct Candidate {
   Eigen::MatrixXd knots;  // (segments + 1) × n
@@ -109,7 +110,9 @@ class Rollout {
         end_(end),
         clearance_(scenario),
         dynamics_(scenario.model),
-        ee_(scenario.model.link_index(scenario.robot.ee)) {
+        ee_(scenario.model.link_index(scenario.robot.ee)),
+        velocity_(options.limit_fraction * scenario.plant_limits.velocity),
+        acceleration_(options.limit_fraction * scenario.plant_limits.acceleration) {
     core::forward_kinematics(scenario.model, dynamics_, scenario.robot.q0);
     ee_start_ = core::link_pose(scenario.model, dynamics_, ee_).translation();
   }
@@ -119,8 +122,9 @@ class Rollout {
     return clearance_.at(q, t, link);
   }
 
-  // Distances every `check_every` steps (and at the last).
-  void run(Candidate& c, int check_every) {
+  // Distances every `check_every` steps (and at the last). With `trajectory`, the motion's
+  // samples every kSampleSteps steps: t, q, q̇, clearance (one row each).
+  void run(Candidate& c, int check_every, Eigen::MatrixXd* trajectory = nullptr) {
     const core::Model& model = scenario_.model;
     const PlantLimits& limits = scenario_.plant_limits;
     const Eigen::VectorXd& effort = scenario_.controller.torque_limits;
@@ -132,6 +136,7 @@ class Rollout {
     EscapeResult& f = c.figures;
     f.clearance = std::numeric_limits<double>::infinity();
     f.ee_drift = f.speed_ratio = f.accel_ratio = f.torque_ratio = f.torque_rate_ratio = 0.0;
+    if (trajectory != nullptr) trajectory->resize(steps / kSampleSteps + 1, 2 * n + 2);
     for (int k = 0; k <= steps; ++k) {
       const double t = start_ + k * h;
       const double x = std::min((t - start_) / segment, static_cast<double>(options_.segments));
@@ -144,10 +149,8 @@ class Rollout {
       for (int i = 0; i < n; ++i) {
         const double room_hi = std::max(0.0, limits.upper[i] - q[i]);
         const double room_lo = std::max(0.0, q[i] - limits.lower[i]);
-        const double v_hi =
-            std::min(limits.velocity[i], std::sqrt(2.0 * limits.acceleration[i] * room_hi));
-        const double v_lo =
-            std::max(-limits.velocity[i], -std::sqrt(2.0 * limits.acceleration[i] * room_lo));
+        const double v_hi = std::min(velocity_[i], std::sqrt(2.0 * acceleration_[i] * room_hi));
+        const double v_lo = std::max(-velocity_[i], -std::sqrt(2.0 * acceleration_[i] * room_lo));
         a[i] = std::clamp(a[i], kSpeedGain * (v_lo - v[i]), kSpeedGain * (v_hi - v[i]));
         v[i] += a[i] * h;
       }
@@ -174,6 +177,13 @@ class Rollout {
           f.clearance = clearance;
           f.closest_link = link;
         }
+        if (trajectory != nullptr && k % kSampleSteps == 0) {
+          auto row = trajectory->row(k / kSampleSteps);
+          row[0] = t + h;
+          row.segment(1, n) = q.transpose();
+          row.segment(1 + n, n) = v.transpose();
+          row[1 + 2 * n] = clearance;
+        }
       }
     }
     // A motion beyond the accelerations, the torque or its rate is ranked by how far beyond.
@@ -192,6 +202,7 @@ class Rollout {
   Clearance clearance_;
   core::Data dynamics_;
   int ee_;
+  Eigen::VectorXd velocity_, acceleration_;  // what the motions keep: limit_fraction of the limits
   Eigen::Vector3d ee_start_;
 };
 
@@ -210,7 +221,7 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
   }
   if (options.segments < 1 || options.population < 2 || options.elites < 1 ||
       options.elites > options.population || options.iterations < 1 || !(options.step > 0) ||
-      options.check_every < 1) {
+      options.check_every < 1 || !(options.limit_fraction > 0.0 && options.limit_fraction <= 1.0)) {
     throw std::invalid_argument("search_escape: invalid options");
   }
   EscapeResult result;
@@ -242,7 +253,7 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
   Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(options.segments, n);
   Eigen::MatrixXd spread(options.segments, n);
   for (int s = 0; s < options.segments; ++s)
-    spread.row(s) = 0.7 * limits.acceleration.transpose();
+    spread.row(s) = 0.7 * options.limit_fraction * limits.acceleration.transpose();
   std::mt19937_64 rng(options.seed);
   std::vector<Candidate> population(options.population);
   std::vector<int> order(options.population);
@@ -255,7 +266,8 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
           const double draw = c == 0 ? mean(s, i)  // the mean itself is always a candidate
                                      : mean(s, i) + spread(s, i) * standard_normal(rng);
           candidate.knots(s + 1, i) =
-              std::clamp(draw, -limits.acceleration[i], limits.acceleration[i]);
+              std::clamp(draw, -options.limit_fraction * limits.acceleration[i],
+                         options.limit_fraction * limits.acceleration[i]);
         }
       }
       rollout.run(candidate, options.check_every);
@@ -283,7 +295,8 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
         best.figures.clearance >= options.good_enough)
       break;
   }
-  rollout.run(best, 1);  // the figures of the best motion with a distance query at every step
+  // The figures of the best motion with a distance query at every step.
+  rollout.run(best, 1, &result.trajectory);
   const EscapeResult& f = best.figures;
   result.clearance = f.clearance;
   result.closest_link = f.closest_link;

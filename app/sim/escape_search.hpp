@@ -45,6 +45,10 @@ struct EscapeOptions {
   /// m; > 0: instead of the most clearance, the escape that keeps this clearance and moves the
   /// end effector least (clearance counted up to it, less kHoldWeight × the excursion).
   double hold_margin = 0.0;
+  /// The motions keep this fraction of the velocity and acceleration limits (the controller keeps
+  /// 0.9: controller.limits.velocity_fraction, acceleration_fraction); ratios are reported
+  /// against the full limits.
+  double limit_fraction = 1.0;
 };
 
 /// Per metre of end-effector excursion, what a hold_margin search gives up in clearance.
@@ -65,6 +69,9 @@ struct EscapeResult {
   double torque_rate_ratio = 0.0;  ///< its largest |τ̇_i| / τ̇_max,i
   int evaluations = 0;             ///< candidate motions simulated
   Eigen::MatrixXd knots;           ///< (segments + 1) × n, rad/s², the best motion's knots
+  /// The best motion every 10 ms (5 steps): rows of t (s), q (rad), q̇ (rad/s), clearance (m);
+  /// empty when the arm never approaches.
+  Eigen::MatrixXd trajectory;
   /// The best motion keeps the arm clear within every limit.
   bool escapes() const {
     return clearance > 0.0 && speed_ratio <= 1.0 && accel_ratio <= 1.0 + 1e-9 &&

@@ -85,6 +85,11 @@ TEST(Escape, SearchesOnlyTheVariantsThatTouchedAndWritesEscapeCsv) {
   EXPECT_FALSE(std::getline(in, extra)) << "only the touching variant: " << extra;
   EXPECT_EQ(header.rfind("scenario,approaches,start_time_s,still_clearance_m,", 0), 0u) << header;
   EXPECT_EQ(row.rfind("approach_directions_safety_0053,true,", 0), 0u) << row;
+  std::ifstream trajectory(dir / "escape" / "trajectories" / "approach_directions_safety_0053.csv");
+  std::string columns;
+  std::getline(trajectory, columns);
+  EXPECT_EQ(columns, "t,q1,q2,q3,q4,q5,q6,q7,dq1,dq2,dq3,dq4,dq5,dq6,dq7,clearance");
+  EXPECT_FALSE(fs::exists(dir / "escape" / "trajectories" / "approach_directions_safety_0000.csv"));
   fs::remove_all(dir);
 }
 

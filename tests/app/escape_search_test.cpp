@@ -1,11 +1,14 @@
 // The escape search (app/sim/escape_search.hpp): it finds no way out where none exists (an
 // obstacle driven onto joint 1's axis), finds the elbow's way out of the crook the controller
-// does not find (approach_directions_safety's variant 53), within every limit it reports, and is
-// never worse than holding still.
+// does not find (approach_directions_safety's variant 53) within the share of the limits it is
+// asked to keep, reports that motion's trajectory, and is never worse than holding still.
 
 #include "app/sim/escape_search.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "app/files/sweep.hpp"
 #include "test_support.hpp"
@@ -29,20 +32,39 @@ TEST(EscapeSearch, FindsNoWayOutOfAnObstacleDrivenOntoJointOnesAxis) {
   EXPECT_EQ(scenario.model.links[r.closest_link].name, "panda_link1");
 }
 
-TEST(EscapeSearch, FindsTheElbowsWayOutOfTheCrookWithinEveryLimit) {
+TEST(EscapeSearch, FindsTheElbowsWayOutOfTheCrookWithinTheControllersShareOfTheLimits) {
   const Sweep sweep =
       load_sweep(test::source_path("scenarios/sweeps/approach_directions_safety.yaml"));
   const Scenario variant = sweep_variant(sweep, sweep_points(sweep).at(53), 53);
-  const EscapeResult r = search_escape(variant);
+  EscapeOptions options;
+  options.limit_fraction = 0.9;  // what the controller keeps of the velocity and acceleration
+  const EscapeResult r = search_escape(variant, options);
   ASSERT_TRUE(r.approaches);
   EXPECT_LT(r.still_clearance, -0.02);  // held still, the sphere ends 30 mm inside the elbow
   EXPECT_TRUE(r.escapes());
   EXPECT_GT(r.clearance, 0.005);
-  EXPECT_LE(r.speed_ratio, 1.0);
-  EXPECT_LE(r.accel_ratio, 1.0 + 1e-9);
+  EXPECT_LE(r.speed_ratio, 0.9 + 1e-9);
+  EXPECT_LE(r.accel_ratio, 0.9 + 1e-9);
   EXPECT_LE(r.torque_ratio, 1.0);
   EXPECT_LE(r.torque_rate_ratio, 1.0);
   EXPECT_GT(r.ee_drift, 0.0);  // the task is let go
+  // The trajectory: from rest at q0, within the speeds kept, its sampled clearance never below
+  // the least one reported (found with a query at every step) and within a step's motion of it.
+  const int n = variant.model.nq();
+  ASSERT_GT(r.trajectory.rows(), 10);
+  ASSERT_EQ(r.trajectory.cols(), 2 * n + 2);
+  EXPECT_NEAR(r.trajectory(0, 0), r.start_time, 0.01);
+  EXPECT_LT((r.trajectory.row(0).segment(1, n).transpose() - variant.robot.q0).norm(), 1e-6);
+  double least = 1.0;
+  for (Eigen::Index k = 0; k < r.trajectory.rows(); ++k) {
+    for (int i = 0; i < n; ++i) {
+      EXPECT_LE(std::abs(r.trajectory(k, 1 + n + i)),
+                0.9 * variant.plant_limits.velocity[i] + 1e-9);
+    }
+    least = std::min(least, r.trajectory(k, 1 + 2 * n));
+  }
+  EXPECT_GE(least, r.clearance);
+  EXPECT_LT(least, r.clearance + 0.01);
 }
 
 TEST(EscapeSearch, RefusesAnArmWithoutAccelerationLimits) {
