@@ -89,8 +89,9 @@ class Clearance {
   std::vector<Eigen::Isometry3d> links_, obstacles_;
 };
 
-// 1/s: how fast a joint's speed is steered onto the bound it reaches (velocity_fraction of
-// the limit is not kept: this is the real limit, approached within a few hundredths of a second).
+// 1/s: how fast a joint's speed is steered onto the bound it reaches (limit_fraction of its
+// velocity limit, or the speed it can still brake from before a position limit), so that it
+// reaches the bound within a few hundredths of a second and its acceleration stays continuous.
 constexpr double kSpeedGain = 20.0;
 constexpr int kSampleSteps = 5;  // steps between the best motion's trajectory samples
 

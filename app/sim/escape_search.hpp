@@ -7,15 +7,16 @@
 // From the moment the arm, held still at q0, first comes within `start_clearance` of an
 // obstacle (about where safety priority starts to yield, avoidance.critical_distance), the
 // joints follow accelerations that are linear between `segments` + 1 knots, the first knot 0
-// (the arm starts from rest; the jerk stays bounded), each within ±the acceleration limit;
-// velocities are held within their limits and every joint brakes, at its acceleration limit,
-// before the position limits. The search is the cross-entropy method (Rubinstein & Kroese, "The
-// Cross-Entropy Method", Springer 2004): a Gaussian over the knots, sampled, refit to the best
-// few by the least clearance over the obstacles' motion, the still arm always among the
-// candidates (so the result is never worse than not moving). The joint torques the motion needs
-// (A q̈ + h + g on the plant's model) and their rate are checked against the torque limits and the
-// torque rate; a candidate that breaks them (or the acceleration limits, which braking before a
-// position limit can ask more of) is ranked down by how far.
+// (the arm starts from rest; the jerk stays bounded), each within ±limit_fraction of the
+// acceleration limit; velocities are held within that fraction of their limits and every joint
+// brakes, at that acceleration, before the position limits. The search is the cross-entropy
+// method (Rubinstein & Kroese, "The Cross-Entropy Method", Springer 2004): a Gaussian over the
+// knots, sampled, refit to the best few by the least clearance over the obstacles' motion, the
+// still arm always among the candidates (so the result is never worse than not moving). The
+// joint torques the motion needs (A q̈ + h + g on the plant's model) and their rate are checked
+// against the torque limits and the torque rate; a candidate that breaks them (or the
+// acceleration limits, which braking before a position limit can ask more of) is ranked down by
+// how far.
 //
 // What it shows, and what not: a found escape is a motion within the velocity, acceleration,
 // position, torque and torque-rate limits that keeps the arm clear (so a contact there is the
