@@ -77,11 +77,18 @@ std::vector<Scenario> scenarios_to_search(const EscapeArguments& a) {
       a.variants.empty() ? std::set<size_t>{} : variant_indices(a.variants, points.size());
   const std::set<std::string> touched =
       a.touching.empty() ? std::set<std::string>{} : touching_variants(a.touching);
+  size_t matched = 0;
   for (size_t i = 0; i < points.size(); ++i) {
     if (!indices.empty() && indices.count(i) == 0) continue;
     Scenario variant = sweep_variant(sweep, points[i], i);
     if (!a.touching.empty() && touched.count(variant.name) == 0) continue;
+    matched += touched.count(variant.name);
     scenarios.push_back(std::move(variant));
+  }
+  if (!a.touching.empty() && !touched.empty() && indices.empty() && matched == 0) {
+    throw UsageError("--touching: none of the " + std::to_string(touched.size()) +
+                     " touching runs of " + (fs::path(a.touching) / "summary.csv").string() +
+                     " is a variant of " + a.sweep + " (another sweep's output?)");
   }
   return scenarios;
 }

@@ -93,6 +93,21 @@ TEST(Escape, SearchesOnlyTheVariantsThatTouchedAndWritesEscapeCsv) {
   fs::remove_all(dir);
 }
 
+TEST(Escape, TouchingRunsOfAnotherSweepAreAUsageError) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("nsq_cli_escape_other_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "summary.csv") << "scenario,mode,contact_steps\n"
+                                        "poses_and_links_safety_0008,projected,12\n";
+  const auto result = run_nsq(
+      "escape --sweep " + test::source_path("scenarios/sweeps/approach_directions_safety.yaml") +
+      " --touching " + dir.string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("--touching: none of the 1 touching runs of"), std::string::npos)
+      << result.output;
+  fs::remove_all(dir);
+}
+
 TEST(Escape, AVariantBeyondTheSweepIsAUsageError) {
   const auto result = run_nsq(
       "escape --sweep " + test::source_path("scenarios/sweeps/approach_directions_safety.yaml") +
