@@ -58,6 +58,16 @@ int finish(const SummaryTable& table, const fs::path& out, bool print_table) {
 
 }  // namespace
 
+void reseed_sweep(Sweep& sweep, const std::string& file, const std::string& option,
+                  std::uint64_t seed) {
+  if (!sweep.random) {
+    throw UsageError(file + ": " + option +
+                     ": the sweep's sample is a grid; only a random sample "
+                     "(sample: {type: random, count, seed}) has a seed");
+  }
+  sweep.seed = seed;
+}
+
 BatchCommands::BatchCommands(CLI::App& cli) {
   const std::string jobs_help =
       "Worker threads (default: the number of cores, " + std::to_string(default_jobs()) + " here)";
@@ -186,14 +196,7 @@ int BatchCommands::run_sweep_command() const {
   for (const std::string& set : sweep_sets_)
     overrides.push_back(parse_override(set));
   Sweep sweep = load_sweep(sweep_file_, overrides);
-  if (seed_) {
-    if (!sweep.random) {
-      throw UsageError(sweep_file_ +
-                       ": --seed: the sweep's sample is a grid; only a random sample "
-                       "(sample: {type: random, count, seed}) has a seed");
-    }
-    sweep.seed = *seed_;
-  }
+  if (seed_) reseed_sweep(sweep, sweep_file_, "--seed", *seed_);
   const fs::path out = out_.empty() ? fs::path("out") / sweep.name : fs::path(out_);
   if (slurm_ > 0) {
     std::vector<std::string> command{"sweep", sweep_file_};

@@ -11,6 +11,13 @@
 
 namespace nsq::app {
 
+struct Sweep;
+
+/// `--seed N` of a command over a sweep (sweep, escape): draws `sweep`'s random sample with N
+/// instead of the file's sample.seed; a UsageError naming `file` and `option` for a grid.
+void reseed_sweep(Sweep& sweep, const std::string& file, const std::string& option,
+                  std::uint64_t seed);
+
 class BatchCommands {
  public:
   /// Adds the subcommands to `cli`; the object must outlive its parsing.

@@ -8,7 +8,8 @@
 #include <sstream>
 #include <thread>
 
-#include "app/cli/inspect.hpp"  // UsageError
+#include "app/cli/batch_cli.hpp"  // reseed_sweep
+#include "app/cli/inspect.hpp"    // UsageError
 #include "app/files/sweep.hpp"
 #include "app/report/summary_table.hpp"
 #include "app/sim/batch.hpp"
@@ -63,15 +64,16 @@ std::set<size_t> variant_indices(const std::string& text, size_t count) {
 std::vector<Scenario> scenarios_to_search(const EscapeArguments& a) {
   std::vector<Scenario> scenarios;
   if (a.sweep.empty()) {
-    if (!a.touching.empty() || !a.variants.empty())
-      throw UsageError("--touching and --variants need --sweep");
+    if (!a.touching.empty() || !a.variants.empty() || a.sample_seed)
+      throw UsageError("--touching, --variants and --sample-seed need --sweep");
     if (a.files.empty()) throw UsageError("expected scenario files or --sweep FILE");
     for (const std::string& file : a.files)
       scenarios.push_back(load_scenario(file));
     return scenarios;
   }
   if (!a.files.empty()) throw UsageError("give scenario files or --sweep, not both");
-  const Sweep sweep = load_sweep(a.sweep);
+  Sweep sweep = load_sweep(a.sweep);
+  if (a.sample_seed) reseed_sweep(sweep, a.sweep, "--sample-seed", *a.sample_seed);
   const std::vector<std::vector<SweepValue>> points = sweep_points(sweep);
   const std::set<size_t> indices =
       a.variants.empty() ? std::set<size_t>{} : variant_indices(a.variants, points.size());
@@ -154,6 +156,10 @@ CLI::App* add_escape_command(CLI::App& cli, EscapeArguments& a) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--seed", a.seed, "The search's random stream")->capture_default_str();
+  cmd->add_option("--sample-seed", a.sample_seed,
+                  "With --sweep: its random sample drawn with this seed, as `nsq sweep --seed` "
+                  "draws it")
+      ->check(CLI::Range(std::uint64_t{0}, kMaxSeed));
   return cmd;
 }
 

@@ -4,6 +4,8 @@
 // the arm (app/sim/escape_search.hpp). Part of the nsq executable, not of the library.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,7 @@ struct EscapeArguments {
   double limit_fraction = 1.0;  ///< EscapeOptions::limit_fraction
   int iterations = 30;
   unsigned long long seed = 1;
+  std::optional<std::uint64_t> sample_seed;  ///< --sample-seed: the sweep's sample drawn with it
 };
 
 /// Adds the subcommand and its options to `cli`, writing them into `arguments` (which must

@@ -108,6 +108,28 @@ TEST(Escape, TouchingRunsOfAnotherSweepAreAUsageError) {
   fs::remove_all(dir);
 }
 
+TEST(Escape, SampleSeedDrawsTheSweepsVariantsAsSweepSeedDoes) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("nsq_cli_escape_seed_" + std::to_string(::getpid()));
+  const std::string sweep = test::source_path("scenarios/sweeps/poses_and_links_holdout.yaml");
+  const auto row = [&](const std::string& extra) {
+    const auto result = run_nsq("escape --sweep " + sweep + " --variants 0 --iterations 1 --out " +
+                                dir.string() + extra);
+    EXPECT_EQ(result.status, 0) << result.output;
+    std::ifstream in(dir / "escape.csv");
+    std::string header, line;
+    std::getline(in, header);
+    std::getline(in, line);
+    return line;
+  };
+  const std::string file_seed = row("");
+  const std::string other_seed = row(" --sample-seed 999");
+  EXPECT_EQ(file_seed.rfind("poses_and_links_holdout_0000,", 0), 0u) << file_seed;
+  EXPECT_EQ(other_seed.rfind("poses_and_links_holdout_0000,", 0), 0u) << other_seed;
+  EXPECT_NE(file_seed, other_seed);  // another variant 0: another start, clearance
+  fs::remove_all(dir);
+}
+
 TEST(Escape, AVariantBeyondTheSweepIsAUsageError) {
   const auto result = run_nsq(
       "escape --sweep " + test::source_path("scenarios/sweeps/approach_directions_safety.yaml") +
