@@ -1,5 +1,6 @@
 #include "app/cli/escape_cli.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -136,7 +137,8 @@ CLI::App* add_escape_command(CLI::App& cli, EscapeArguments& a) {
                   "With --sweep: only the variants that touched in this output folder of "
                   "`nsq sweep` (its summary.csv)");
   cmd->add_option("--variants", a.variants, "With --sweep: only these variant indices (i,j,...)");
-  cmd->add_option("--out", a.out, "Folder for escape.csv (default: print only)");
+  cmd->add_option("--out", a.out,
+                  "Folder for escape.csv and trajectories/NAME.csv (default: print only)");
   cmd->add_option("-j,--jobs", a.jobs, "Worker threads (default: the number of cores)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--start-clearance", a.start_clearance,

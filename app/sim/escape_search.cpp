@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/sim/closed_loop.hpp"
+#include "app/sim/interrupt.hpp"
 #include "collision/scene.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
@@ -271,6 +272,7 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
                          options.limit_fraction * limits.acceleration[i]);
         }
       }
+      throw_if_interrupted();  // Ctrl-C stops a search between candidates
       rollout.run(candidate, options.check_every);
       ++evaluations;
     }

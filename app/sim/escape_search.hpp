@@ -83,6 +83,7 @@ struct EscapeResult {
 /// The search on `scenario`'s plant model, obstacles and limits (robot.limits: velocity,
 /// acceleration, torque rate; the URDF's positions and efforts). Requires acceleration limits
 /// (the Panda's, or robot.limits.acceleration): throws std::invalid_argument without them.
+/// Throws Interrupted (interrupt.hpp) when a signal asks the process to stop.
 EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& options = {});
 
 }  // namespace nsq::app

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 
 #include "app/files/sweep.hpp"
+#include "app/sim/interrupt.hpp"
 #include "test_support.hpp"
 
 namespace nsq::app {
@@ -65,6 +67,14 @@ TEST(EscapeSearch, FindsTheElbowsWayOutOfTheCrookWithinTheControllersShareOfTheL
   }
   EXPECT_GE(least, r.clearance);
   EXPECT_LT(least, r.clearance + 0.01);
+}
+
+TEST(EscapeSearch, StopsWhenASignalAsksTheProcessTo) {
+  const Scenario scenario =
+      load_scenario(test::source_path("tests/data/scenarios/escape/into_the_base.yaml"));
+  set_interrupt_signal(SIGINT);
+  EXPECT_THROW(search_escape(scenario), Interrupted);
+  set_interrupt_signal(0);
 }
 
 TEST(EscapeSearch, RefusesAnArmWithoutAccelerationLimits) {
