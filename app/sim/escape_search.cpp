@@ -298,8 +298,13 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
         best.figures.clearance >= options.good_enough)
       break;
   }
-  // The figures of the best motion with a distance query at every step.
+  // The figures of the best motion with a distance query at every step; should they rank it
+  // below the still arm (a dip between the candidates' queries), the still arm it is.
   rollout.run(best, 1, &result.trajectory);
+  if (best.score < still.score) {
+    best = still;
+    rollout.run(best, 1, &result.trajectory);
+  }
   const EscapeResult& f = best.figures;
   result.clearance = f.clearance;
   result.closest_link = f.closest_link;
