@@ -16,13 +16,13 @@
 #include "app/sim/batch.hpp"
 
 namespace nsq::app {
-namespace {
-
-namespace fs = std::filesystem;
-
 int default_jobs() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
+
+namespace {
+
+namespace fs = std::filesystem;
 
 BatchOptions batch_options(int jobs, const std::string& shard, const fs::path& out) {
   BatchOptions options;

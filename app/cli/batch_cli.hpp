@@ -13,6 +13,9 @@ namespace nsq::app {
 
 struct Sweep;
 
+/// Worker threads when --jobs is not given: the number of cores (at least 1).
+int default_jobs();
+
 /// `--seed N` of a command over a sweep (sweep, escape): draws `sweep`'s random sample with N
 /// instead of the file's sample.seed; a UsageError naming `file` and `option` for a grid.
 void reseed_sweep(Sweep& sweep, const std::string& file, const std::string& option,

@@ -1,15 +1,13 @@
 #include "app/cli/escape_cli.hpp"
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <set>
 #include <sstream>
-#include <thread>
 
-#include "app/cli/batch_cli.hpp"  // reseed_sweep
+#include "app/cli/batch_cli.hpp"  // default_jobs, reseed_sweep
 #include "app/cli/inspect.hpp"    // UsageError
 #include "app/files/sweep.hpp"
 #include "app/report/summary_table.hpp"
@@ -174,8 +172,7 @@ int run_escape_command(const EscapeArguments& a) {
   options.limit_fraction = a.limit_fraction;
   options.seed = a.seed;
   std::vector<EscapeResult> results(scenarios.size());
-  const int jobs =
-      a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = a.jobs > 0 ? a.jobs : default_jobs();
   parallel_for(scenarios.size(), jobs,
                [&](size_t i) { results[i] = search_escape(scenarios[i], options); });
   SummaryTable table;
