@@ -1,7 +1,6 @@
 #include "app/cli/escape_cli.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <set>
@@ -23,11 +22,13 @@ namespace fs = std::filesystem;
 // The variants of DIR/summary.csv (a sweep's output) that touched in some mode.
 std::set<std::string> touching_variants(const std::string& dir) {
   const fs::path file = fs::path(dir) / "summary.csv";
-  std::ifstream in(file);
-  if (!in) throw UsageError("--touching: cannot read " + file.string());
-  std::stringstream text;
-  text << in.rdbuf();
-  const SummaryTable table = parse_csv(text.str(), file.string());
+  std::string text;
+  try {
+    text = read_file(file);
+  } catch (const UsageError& error) {
+    throw UsageError(std::string("--touching: ") + error.what());
+  }
+  const SummaryTable table = parse_csv(text, file.string());
   if (table.column("scenario") < 0 || table.column("contact_steps") < 0) {
     throw UsageError("--touching: " + file.string() +
                      ": expected a sweep's summary.csv (columns scenario, contact_steps)");

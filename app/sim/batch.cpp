@@ -41,14 +41,6 @@ std::string folder_name(const std::string& name) {
   return out;
 }
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(path.string() + ": cannot be read");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 // Progress of the runs, reported as each finishes: a line per run, or on a terminal one line
 // rewritten in place.
 class Progress {
@@ -86,6 +78,14 @@ class Progress {
 };
 
 }  // namespace
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(path.string() + ": cannot be read");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
 
 Shard parse_shard(const std::string& text) {
   const size_t slash = text.find('/');

@@ -28,6 +28,9 @@ struct Shard {
   }
 };
 
+/// The bytes of `path`; throws UsageError naming it when it cannot be read.
+std::string read_file(const std::filesystem::path& path);
+
 /// Parses `I/N` (0 ≤ I < N); throws UsageError naming --shard otherwise.
 Shard parse_shard(const std::string& text);
 
