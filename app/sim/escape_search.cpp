@@ -105,11 +105,9 @@ struct Candidate {
 // Simulates one candidate motion from rest at q0 and fills its figures and score.
 class Rollout {
  public:
-  Rollout(const Scenario& scenario, const EscapeOptions& options, double start, double end)
+  Rollout(const Scenario& scenario, const EscapeOptions& options)
       : scenario_(scenario),
         options_(options),
-        start_(start),
-        end_(end),
         clearance_(scenario),
         dynamics_(scenario.model),
         ee_(scenario.model.link_index(scenario.robot.ee)),
@@ -117,6 +115,12 @@ class Rollout {
         acceleration_(options.limit_fraction * scenario.plant_limits.acceleration) {
     core::forward_kinematics(scenario.model, dynamics_, scenario.robot.q0);
     ee_start_ = core::link_pose(scenario.model, dynamics_, ee_).translation();
+  }
+
+  // The time the motions run over, s (before run()).
+  void set_window(double start, double end) {
+    start_ = start;
+    end_ = end;
   }
 
   double clearance_at(const Eigen::VectorXd& q, double t) {
@@ -200,7 +204,7 @@ class Rollout {
  private:
   const Scenario& scenario_;
   const EscapeOptions& options_;
-  double start_, end_;
+  double start_ = 0.0, end_ = 0.0;
   Clearance clearance_;
   core::Data dynamics_;
   int ee_;
@@ -228,12 +232,12 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
   }
   EscapeResult result;
   // Where the still arm first comes within start_clearance.
-  Rollout probe(scenario, options, 0.0, 0.0);
+  Rollout rollout(scenario, options);
   const double last_motion = last_motion_time(scenario);
   const double scan = 0.005;
   double start = 0.0;
   while (start <= last_motion &&
-         probe.clearance_at(scenario.robot.q0, start) > options.start_clearance)
+         rollout.clearance_at(scenario.robot.q0, start) > options.start_clearance)
     start += scan;
   const double end = std::min(scenario.simulation.duration, last_motion + options.settle);
   result.start_time = start;
@@ -241,10 +245,10 @@ EscapeResult search_escape(const Scenario& scenario, const EscapeOptions& option
   result.approaches = start <= last_motion && start < end;
   result.knots = Eigen::MatrixXd::Zero(options.segments + 1, n);
   if (!result.approaches) {
-    result.still_clearance = result.clearance = probe.clearance_at(scenario.robot.q0, 0.0);
+    result.still_clearance = result.clearance = rollout.clearance_at(scenario.robot.q0, 0.0);
     return result;
   }
-  Rollout rollout(scenario, options, start, end);
+  rollout.set_window(start, end);
   Candidate still;
   still.knots = Eigen::MatrixXd::Zero(options.segments + 1, n);
   rollout.run(still, 1);
