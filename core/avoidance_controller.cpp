@@ -59,6 +59,15 @@ Matrix6 task_inertia(const Matrix6& inverse, double tolerance) {
   return eigen.eigenvectors() * inverted.asDiagonal() * eigen.eigenvectors().transpose();
 }
 
+// The pairs' null-space quality without w, which no term reads (the time series computes it at
+// its samples).
+NullSpaceQualityOptions tick_quality_options() {
+  NullSpaceQualityOptions options;
+  options.manipulability = false;
+  return options;
+}
+const NullSpaceQualityOptions kTickQuality = tick_quality_options();
+
 // The tracking task's force at its point (eq. 14 in projected mode), added to
 // data.tau_secondary so that it goes through the projector with the avoidance terms.
 void track_target(const Model& model, const ControllerOptions& options, ControllerData& data,
@@ -287,9 +296,8 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
     out.normal = p.normal;
     out.raw_force = repulsive_force(p.distance, p.normal, options.field);
     world_point_jacobian(model, d, p.link, p.p_link, data.j_s);
-    const NullSpaceQuality quality = null_space_quality(data.projector, data.j_s);
+    const NullSpaceQuality quality = null_space_quality(data.projector, data.j_s, kTickQuality);
     out.quality = quality.quality;
-    out.manipulability = quality.manipulability;
     out.rank = quality.rank;
     if (quality.rank > 0) out.direction = quality.directions.col(0);
     const ProjectedForce projected = projected_force(quality, out.raw_force, options.projection);

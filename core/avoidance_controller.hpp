@@ -212,7 +212,6 @@ struct LinkAvoidance {
   Eigen::Vector3d applied_force = Eigen::Vector3d::Zero();  ///< F_S for the mode, N
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< V_1X, the first controllable direction
   double quality = 0.0;                                 ///< Q at the control point (eq. 12)
-  double manipulability = 0.0;                          ///< w of J_S at the control point
   int rank = 0;                                         ///< k (eq. 9)
   /// rad: angle between F_obs and the span of the controllable directions (0: they agree).
   double angle = 0.0;

@@ -81,7 +81,7 @@ NullSpaceQuality null_space_quality(const NullSpaceProjector& projector,
 
   // Eq. 12; an empty null space controls nothing.
   quality.quality = k > 0 ? quality.sigma.prod() : 0.0;
-  quality.manipulability = manipulability(secondary);
+  if (options.manipulability) quality.manipulability = manipulability(secondary);
   return quality;
 }
 

@@ -19,6 +19,9 @@ struct NullSpaceQualityOptions {
   /// A translational (or rotational) part of an axis V_i whose norm is ≤ this is reported as
   /// the zero vector instead of being normalised (dimensionless; V_i is a unit vector).
   double min_part_norm = 1e-12;
+  /// Also compute Yoshikawa's w (false: NullSpaceQuality::manipulability is left 0, for a
+  /// caller that does not read it every time, such as the controller's tick).
+  bool manipulability = true;
 };
 
 /// The null-space quality of one secondary task under one projector.

@@ -22,28 +22,29 @@ void fix_sign(Eigen::MatrixBase<Derived>&& v) {
   if (v(largest) < 0.0) v = -v;
 }
 
-// Full row rank, certified: J_Pᵀ = Q [R; 0] by Householder QR, null(J_P) = the last n − m_P
-// columns of Q. False (nothing set) when J_P is wide of n or some σ is below `min_ratio` of the
-// largest. With Rᵀ R = J_P J_Pᵀ, σ_max ≤ ‖R‖_F and σ_min ≥ 1/‖R⁻¹‖_F, so ‖R‖_F ‖R⁻¹‖_F <
-// 1/min_ratio certifies the ratio without decomposing anything (a triangular inverse, a tenth
-// of the eigenvalues' cost); only when that bound (at most m_P times pessimistic) fails, or
-// when the singular values are asked for, are they computed, from the eigenvalues of Rᵀ R.
-bool full_rank_basis(const JointTaskMatrix& j_p_transpose, double min_ratio, bool singular_values,
-                     NullSpaceProjector& projector) {
+template <typename QrMatrix>
+bool full_rank_basis_as(const JointTaskMatrix& j_p_transpose, double min_ratio,
+                        bool singular_values, NullSpaceProjector& projector) {
+  using RMatrix = Eigen::Matrix<double, QrMatrix::ColsAtCompileTime, QrMatrix::ColsAtCompileTime,
+                                Eigen::ColMajor, QrMatrix::MaxColsAtCompileTime,
+                                QrMatrix::MaxColsAtCompileTime>;
+  using BasisMatrix =
+      Eigen::Matrix<double, QrMatrix::RowsAtCompileTime, Eigen::Dynamic, Eigen::ColMajor,
+                    QrMatrix::MaxRowsAtCompileTime, QrMatrix::MaxRowsAtCompileTime>;
   const int n = static_cast<int>(j_p_transpose.rows());
   const int m = static_cast<int>(j_p_transpose.cols());
-  if (m > n || !(min_ratio < 1.0)) return false;
-  const Eigen::HouseholderQR<JointTaskMatrix> qr(j_p_transpose);
-  const TaskMatrix r = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
-  TaskMatrix r_inverse = TaskMatrix::Identity(m, m);
-  r.triangularView<Eigen::Upper>().solveInPlace(r_inverse);
+  const QrMatrix decomposed = j_p_transpose;
+  const Eigen::HouseholderQR<QrMatrix> qr(decomposed);
+  const RMatrix r = qr.matrixQR().topRows(m).template triangularView<Eigen::Upper>();
+  RMatrix r_inverse = RMatrix::Identity(m, m);
+  r.template triangularView<Eigen::Upper>().solveInPlace(r_inverse);
   const double bound = r.squaredNorm() * r_inverse.squaredNorm();  // ≥ (σ_max/σ_min)²
   const bool certified = std::isfinite(bound) && bound * min_ratio * min_ratio < 1.0;
   if (singular_values || !certified) {
-    TaskMatrix gram(m, m);
+    RMatrix gram(m, m);
     gram.noalias() = r.transpose() * r;
-    const Eigen::SelfAdjointEigenSolver<TaskMatrix> eigen(gram, Eigen::EigenvaluesOnly);
-    const TaskVector& lambda = eigen.eigenvalues();  // ascending
+    const Eigen::SelfAdjointEigenSolver<RMatrix> eigen(gram, Eigen::EigenvaluesOnly);
+    const auto& lambda = eigen.eigenvalues();  // ascending
     if (!(lambda[0] > min_ratio * min_ratio * lambda[m - 1])) return false;
     projector.task_sigma = lambda.reverse().cwiseSqrt();
   } else {
@@ -51,10 +52,31 @@ bool full_rank_basis(const JointTaskMatrix& j_p_transpose, double min_ratio, boo
   }
   projector.task_rank = m;
   const int d = n - m;
-  projector.joint_basis.setZero(n, d);
-  projector.joint_basis.bottomRows(d).setIdentity();
-  projector.joint_basis.applyOnTheLeft(qr.householderQ());
+  BasisMatrix basis = BasisMatrix::Zero(n, d);
+  basis.bottomRows(d).setIdentity();
+  basis.applyOnTheLeft(qr.householderQ());
+  projector.joint_basis = basis;
   return true;
+}
+
+// Full row rank, certified: J_Pᵀ = Q [R; 0] by Householder QR, null(J_P) = the last n − m_P
+// columns of Q. False (nothing set) when J_P is wide of n or some σ is below `min_ratio` of the
+// largest. With Rᵀ R = J_P J_Pᵀ, σ_max ≤ ‖R‖_F and σ_min ≥ 1/‖R⁻¹‖_F, so ‖R‖_F ‖R⁻¹‖_F <
+// 1/min_ratio certifies the ratio without decomposing anything (a triangular inverse, a tenth
+// of the eigenvalues' cost); only when that bound (at most m_P times pessimistic) fails, or
+// when the singular values are asked for, are they computed, from the eigenvalues of Rᵀ R.
+// A 7-joint arm under a 6-D task (the Panda's case) takes fixed-size matrices, at about half
+// the cost of the bounded dynamic ones.
+bool full_rank_basis(const JointTaskMatrix& j_p_transpose, double min_ratio, bool singular_values,
+                     NullSpaceProjector& projector) {
+  const int n = static_cast<int>(j_p_transpose.rows());
+  const int m = static_cast<int>(j_p_transpose.cols());
+  if (m > n || !(min_ratio < 1.0)) return false;
+  if (n == 7 && m == 6) {
+    return full_rank_basis_as<Eigen::Matrix<double, 7, 6>>(j_p_transpose, min_ratio,
+                                                           singular_values, projector);
+  }
+  return full_rank_basis_as<JointTaskMatrix>(j_p_transpose, min_ratio, singular_values, projector);
 }
 
 // The part both projectors share: J_P's singular values, numerical rank and null-space basis.
@@ -152,13 +174,18 @@ NullSpaceProjector weighted_projector(ProjectorKind kind,
   JointMatrix weighted = z.transpose();  // becomes (Zᵀ W Z)⁻¹ Zᵀ
   llt.solveInPlace(weighted);
   projector.transpose.noalias() = w_z * weighted;
-  // The range of N_Wᵀ is that of W Z: its orthonormal basis from a Householder QR.
-  const Eigen::HouseholderQR<JointMatrix> range(w_z);
-  projector.range_basis.setIdentity(n, d);
-  projector.range_basis.applyOnTheLeft(range.householderQ());
   projector.torque_basis = w_z;
   for (int i = 0; i < d; ++i)
     projector.torque_basis.col(i).normalize();
+  // The range of N_Wᵀ is that of W Z: its orthonormal basis from a Householder QR, or, for a
+  // one-dimensional null space (a 7-joint arm under a 6-D task), W z normalised.
+  if (d == 1) {
+    projector.range_basis = projector.torque_basis;
+  } else {
+    const Eigen::HouseholderQR<JointMatrix> range(w_z);
+    projector.range_basis.setIdentity(n, d);
+    projector.range_basis.applyOnTheLeft(range.householderQ());
+  }
   return projector;
 }
 

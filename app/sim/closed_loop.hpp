@@ -55,6 +55,8 @@ class ClosedLoop {
   /// The state the last tick read (before its Bullet step), rad and rad/s.
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& v() const { return v_; }
+  /// The controller's own model (the plant's unless controller.urdf or model_error say not).
+  const core::Model& controller_model() const { return controller_model_; }
   /// The last tick's controller results (torques, errors, active pairs).
   const core::ControllerData& control() const { return control_; }
   /// The last tick's scene query.

@@ -196,6 +196,7 @@ class TimeSeries {
   bool tracking_;
   std::string csv_;
   std::string row_;
+  Eigen::MatrixXd j_s_;  // the logged control point's J_S
 };
 
 std::string TimeSeries::header(const core::Model& model, const collision::Scene& scene,
@@ -257,7 +258,13 @@ void TimeSeries::append(double t, const ClosedLoop& loop, const core::LinkAvoida
   for (int i = 0; i < 3; ++i)
     put(row_, a.applied_force[i]);
   put(row_, nearest ? a.quality : NAN);
-  put(row_, nearest ? a.manipulability : NAN);
+  if (nearest) {  // w at the control point, on the controller's model (the tick skips it)
+    j_s_.resize(3, n);
+    core::world_point_jacobian(loop.controller_model(), control.dynamics, a.link, a.point, j_s_);
+    put(row_, core::manipulability(j_s_));
+  } else {
+    put(row_, NAN);
+  }
   for (int i = 0; i < 3; ++i)
     put(row_, a.direction[i]);
   put(row_, nearest ? a.angle * 180.0 / M_PI : NAN);

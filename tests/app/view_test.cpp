@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <Eigen/SVD>
 
 #include <cstdlib>
 #include <filesystem>
@@ -119,6 +120,36 @@ TEST_F(View, EllipsoidAndControlPointAgreeWithTheTimeSeries) {
     EXPECT_NEAR((link - obstacle).norm(), series.at("distance")[row], 1e-6);
   }
   EXPECT_GT(active, 100);  // the sphere stays within ρ_0 of link 4 for seconds
+}
+
+// The controller's tick leaves w out (no term reads it); the time series computes it at each
+// sample, on the logged control point.
+TEST_F(View, LoggedManipulabilityIsYoshikawasWAtTheControlPoint) {
+  const auto series = read_csv(run_dir() / "timeseries.csv");
+  const auto poses = read_csv(run_dir() / "poses.csv");
+  const core::Model model = core::load_urdf(test::panda_urdf());
+  core::Data data(model);
+  Eigen::MatrixXd j_s(3, model.nq());
+  int checked = 0;
+  for (size_t row = 0; row < series.at("t").size(); row += 7) {
+    const double w = series.at("manipulability")[row];
+    if (series.at("control_link")[row] < 0) {
+      EXPECT_TRUE(std::isnan(w)) << "row " << row;
+      continue;
+    }
+    Eigen::VectorXd q(model.nq());
+    for (int i = 0; i < model.nq(); ++i)
+      q[i] = series.at("q" + std::to_string(i + 1))[row];
+    core::forward_kinematics(model, data, q);
+    const Eigen::Vector3d point(poses.at("control_point.x")[row], poses.at("control_point.y")[row],
+                                poses.at("control_point.z")[row]);
+    core::world_point_jacobian(model, data, static_cast<int>(series.at("control_link")[row]), point,
+                               j_s);
+    const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(j_s).singularValues();
+    EXPECT_NEAR(w, sigma.prod(), 1e-6 * sigma.prod()) << "row " << row;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
 }
 
 TEST_F(View, LongRunsAreDecimatedToTheBoundKeepingTheLastSample) {

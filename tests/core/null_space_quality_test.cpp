@@ -208,6 +208,14 @@ TEST_F(PandaQuality, AgreesWithBruteForceSvdAtRandomConfigurations) {
       EXPECT_NEAR(quality.manipulability, test::brute_manipulability(j_s), 1e-9);
       EXPECT_NEAR(quality.manipulability * quality.manipulability,
                   (j_s * j_s.transpose()).determinant(), 1e-15);
+      // Without w (the controller's tick) everything else is the same, bit for bit.
+      NullSpaceQualityOptions without_w;
+      without_w.manipulability = false;
+      const NullSpaceQuality lean = null_space_quality(projectors[kind], j_s, without_w);
+      EXPECT_EQ(lean.manipulability, 0.0);
+      EXPECT_EQ(lean.quality, quality.quality);
+      EXPECT_EQ(lean.axes, quality.axes);
+      EXPECT_EQ(lean.directions, quality.directions);
     }
   }
 }
