@@ -88,6 +88,10 @@ SceneData::SceneData(const Scene& scene)
       link_boxes(static_cast<size_t>(scene.link_count())),
       obstacle_boxes(static_cast<size_t>(scene.obstacle_count())) {
   evaluated.reserve(pairs.size());
+  size_t extra_elements = 0;  // per obstacle: the elements beyond each link's first
+  for (int slot = 0; slot < scene.link_count(); ++slot)
+    extra_elements += static_cast<size_t>(std::max(0, scene.element_count(slot) - 1));
+  elements.reserve(extra_elements * static_cast<size_t>(scene.obstacle_count()));
   evaluated_pair.assign(pairs.size(), 0);
   near_obstacles.reserve(obstacle_boxes.size());
   candidates.reserve(obstacle_boxes.size());
@@ -116,6 +120,7 @@ struct SceneQuery {
       data.evaluated_pair[index] = 0;
     }
     data.evaluated.clear();
+    data.elements.clear();
     for (LinkObstacleDistance& nearest : data.nearest) {
       nearest.obstacle = -1;
       nearest.computed = false;
@@ -150,7 +155,7 @@ struct SceneQuery {
   // link's nearest (the lowest obstacle index on ties).
   static void evaluate(const Scene& scene, SceneData& data, int slot, int o,
                        const Poses& link_poses_W, const Poses& obstacle_poses_W, double cutoff,
-                       DistanceOptions narrow) {
+                       DistanceOptions narrow, bool per_element_wanted = false) {
     const Scene::LinkGeometry& link = scene.links_[slot];
     const Eigen::Isometry3d& X_WL = link_poses_W[link.link];
     const int index = slot * scene.obstacle_count() + o;
@@ -158,18 +163,30 @@ struct SceneQuery {
     data.evaluated.push_back(index);
     data.evaluated_pair[index] = 1;
     ++data.pairs_computed;
+    const bool per_element = per_element_wanted && link.elements.size() > 1;
+    const size_t first_element = data.elements.size();
     for (size_t e = 0; e < link.elements.size(); ++e) {
-      narrow.cutoff = pair.distance > 0 ? std::min(cutoff, pair.distance) : cutoff;
+      narrow.cutoff = pair.distance > 0 && !per_element ? std::min(cutoff, pair.distance) : cutoff;
       const SignedDistance d = signed_distance(link.elements[e], X_WL * link.origins[e],
                                                scene.obstacles_[o], obstacle_poses_W[o], narrow);
-      if (d.status == SignedDistance::Status::kBeyondCutoff || !(d.distance < pair.distance))
-        continue;
-      pair.computed = true;
-      pair.distance = d.distance;
-      pair.p_link_W = d.p_A_W;
-      pair.p_obstacle_W = d.p_B_W;
-      pair.normal_W = d.nhat_BA_W;
-      pair.degenerate = d.status == SignedDistance::Status::kDegenerate;
+      if (d.status == SignedDistance::Status::kBeyondCutoff) continue;
+      LinkObstacleDistance result = pair;
+      result.computed = true;
+      result.distance = d.distance;
+      result.p_link_W = d.p_A_W;
+      result.p_obstacle_W = d.p_B_W;
+      result.normal_W = d.nhat_BA_W;
+      result.degenerate = d.status == SignedDistance::Status::kDegenerate;
+      result.element = static_cast<int>(e);
+      if (per_element) data.elements.push_back(result);
+      if (d.distance < pair.distance) pair = result;
+    }
+    if (per_element) {  // the nearest element is the pair itself
+      auto begin = data.elements.begin() + static_cast<std::ptrdiff_t>(first_element);
+      data.elements.erase(
+          std::remove_if(begin, data.elements.end(),
+                         [&](const LinkObstacleDistance& r) { return r.element == pair.element; }),
+          data.elements.end());
     }
     if (pair.degenerate) ++data.degenerate_total;
     LinkObstacleDistance& nearest = data.nearest[slot];
@@ -236,7 +253,7 @@ void compute_distances(const Scene& scene, SceneData& data,
     for (int o : data.near_obstacles) {
       if (box_gap(data.link_boxes[slot], data.obstacle_boxes[o]) > options.cutoff) continue;
       SceneQuery::evaluate(scene, data, slot, o, link_poses_W, obstacle_poses_W, cutoff,
-                           options.distance);
+                           options.distance, options.per_element);
     }
   }
   if (options.nearest_per_link) {

@@ -31,6 +31,8 @@ struct LinkObstacleDistance {
   /// The narrow phase fell back (FCL's EPA failed at near-touching contact): distance 0,
   /// witness points and normal approximate.
   bool degenerate = false;
+  /// The link's collision element the witness point is on (index in the link's elements).
+  int element = 0;
 };
 
 /// Loads every mesh the model's collision elements name (with their scales), so that a broken
@@ -89,6 +91,11 @@ struct QueryOptions {
   /// link's nearest obstacle so far. A computed pair's result is the one an infinite cutoff
   /// gives, bit for bit; a skipped pair is left as culled.
   bool nearest_per_link = false;
+  /// Also report, for a pair whose link has several collision elements, each element other
+  /// than the nearest one within the cutoff (SceneData::elements), as a contact solver keeps a
+  /// contact per feature. Those elements are then computed to the cutoff, not only as far as
+  /// they beat the nearest.
+  bool per_element = false;
   DistanceOptions distance;  ///< narrow-phase settings (its cutoff is set from the one above)
 };
 
@@ -106,6 +113,9 @@ struct SceneData {
   /// nearest[slot]: the link's pair with the smallest distance (obstacle −1 when none within
   /// the cutoff); on ties the lowest obstacle index.
   std::vector<LinkObstacleDistance> nearest;
+  /// QueryOptions::per_element: the other elements' distances of the pairs evaluated (each with
+  /// its `element`), pair by pair in `evaluated` order; empty otherwise.
+  std::vector<LinkObstacleDistance> elements;
   int pairs_computed = 0;     ///< last query: pairs the broadphase passed to the narrow phase
   int pairs_culled = 0;       ///< last query: pairs the broadphase skipped
   long degenerate_total = 0;  ///< all queries: narrow-phase fallbacks (see degenerate)

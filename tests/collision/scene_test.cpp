@@ -103,6 +103,75 @@ TEST(Scene, PairsAreTheMinimumOverElementsAndNearestOverObstacles) {
   }
 }
 
+// QueryOptions::per_element: a pair is what it is without it (its nearest element, which it
+// names), and every other element of a link with several is listed on its own, at the distance
+// that element alone has to the obstacle.
+TEST(Scene, PerElementListsEachOtherElementAtItsOwnDistance) {
+  const core::Model model = core::load_urdf(test::panda_urdf());
+  const std::vector<Shape> shapes = {mesh_shape("assets/obstacles/sphere.obj"),
+                                     mesh_shape("assets/obstacles/box.obj")};
+  const Scene scene(model, shapes);
+  std::vector<Geometry> obstacles;
+  for (const Shape& shape : shapes)
+    obstacles.emplace_back(shape);
+  SceneData plain(scene), per_element(scene);
+  std::mt19937 rng{31};
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  int listed = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q =
+        test::random_configuration(rng, model.lower_limits(), model.upper_limits());
+    const std::vector<Eigen::Isometry3d> poses = link_poses(model, q);
+    const std::vector<Eigen::Isometry3d> obstacle_poses = {at({u(rng), u(rng), 0.5 + u(rng)}),
+                                                           at({u(rng), u(rng), 0.5 + u(rng)})};
+    QueryOptions options;
+    options.cutoff = 0.4;
+    compute_distances(scene, plain, poses, obstacle_poses, options);
+    EXPECT_TRUE(plain.elements.empty());
+    options.per_element = true;
+    compute_distances(scene, per_element, poses, obstacle_poses, options);
+    ASSERT_EQ(plain.evaluated, per_element.evaluated);
+    for (int index : plain.evaluated) {
+      const LinkObstacleDistance& a = plain.pairs[index];
+      const LinkObstacleDistance& b = per_element.pairs[index];
+      EXPECT_EQ(a.computed, b.computed);
+      if (a.computed) {
+        EXPECT_EQ(a.distance, b.distance);
+        EXPECT_EQ(a.element, b.element);
+        EXPECT_EQ(a.p_link_W, b.p_link_W);
+      }
+    }
+    for (const LinkObstacleDistance& other : per_element.elements) {
+      ++listed;
+      const core::Link& link = model.links[other.link];
+      ASSERT_GT(link.collisions.size(), 1u);
+      ASSERT_GE(other.element, 0);
+      ASSERT_LT(other.element, static_cast<int>(link.collisions.size()));
+      const core::CollisionGeometry& element = link.collisions[other.element];
+      MeshLoadOptions load;
+      load.scale = element.mesh_scale;
+      const Geometry g(Shape::from_mesh(load_mesh(element.mesh_path, load)));
+      const double alone =
+          signed_distance(g, poses[other.link] * element.origin, obstacles[other.obstacle],
+                          obstacle_poses[other.obstacle])
+              .distance;
+      EXPECT_NEAR(other.distance, alone, 1e-9);
+      EXPECT_LE(other.distance, options.cutoff);
+      // The pair is the nearest element, and it is not listed again.
+      bool found = false;
+      for (int index : per_element.evaluated) {
+        const LinkObstacleDistance& pair = per_element.pairs[index];
+        if (pair.link != other.link || pair.obstacle != other.obstacle) continue;
+        found = true;
+        EXPECT_NE(pair.element, other.element);
+        EXPECT_LE(pair.distance, other.distance);
+      }
+      EXPECT_TRUE(found);
+    }
+  }
+  EXPECT_GT(listed, 3);  // links 5 and 7 have two elements each
+}
+
 TEST(Scene, FarPairsAreCulled) {
   const core::Model model = core::load_urdf(test::panda_urdf());
   const Scene scene(model, {mesh_shape("assets/obstacles/sphere.obj")});
