@@ -227,6 +227,9 @@ double distance_rate(const ControllerData& data, const LinkProximity& p, double 
   if (!(dt > 0.0)) return own_rate;
   for (const LinkAvoidance& last : data.active_previous) {
     if (last.link != p.link || last.obstacle != p.obstacle) continue;
+    // A link's nearest element follows its own last tick's (whichever element that was: the
+    // link's distance); another element (yield_per_element) follows that element's.
+    if ((p.yield_only || last.yield_only) && last.element != p.element) continue;
     const double raw = (p.distance - last.distance) / dt;
     return last.distance_rate + dt / (kRateFilter + dt) * (raw - last.distance_rate);
   }
@@ -294,7 +297,11 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
     out.distance = p.distance;
     out.point = p.p_link;
     out.normal = p.normal;
-    out.raw_force = repulsive_force(p.distance, p.normal, options.field);
+    out.element = p.element;
+    out.yield_only = p.yield_only;
+    if (p.yield_only && options.priority.priority != Priority::kSafety) continue;
+    out.raw_force = p.yield_only ? Eigen::Vector3d::Zero()
+                                 : repulsive_force(p.distance, p.normal, options.field);
     world_point_jacobian(model, d, p.link, p.p_link, data.j_s);
     const NullSpaceQuality quality = null_space_quality(data.projector, data.j_s, kTickQuality);
     out.quality = quality.quality;

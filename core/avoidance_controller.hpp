@@ -61,8 +61,10 @@
 // leaves the yield the most of its acceleration, to no less than priority.yield_task_floor, and
 // the yield is solved again against it (with the task first, a task whose damping of the
 // yielding end effector filled a joint's bounds left no scale of the yield within them, and the
-// yield was switched off as the obstacle closed in: held/forearm_yield_first.yaml). The
-// activation-weighted blend of a task hierarchy follows Dietrich, Wimböck, Albu-Schäffer &
+// yield was switched off as the obstacle closed in: held/forearm_yield_first.yaml). With
+// PriorityOptions::per_element the yield has a constraint per collision element of a link (the
+// caller's proximities marked yield_only for all but the nearest, which alone gets the field).
+// The activation-weighted blend of a task hierarchy follows Dietrich, Wimböck, Albu-Schäffer &
 // Hirzinger, "Integration of reactive, torque-based self-collision avoidance into a task
 // hierarchy", IEEE T-RO 28(6), 2012; the acceleration-level unilateral constraint, Mansard, Khatib
 // & Kheddar, "A unified approach to integrate unilateral constraints in the stack of tasks", IEEE
@@ -155,6 +157,11 @@ struct PriorityOptions {
   /// The least share of the task's torque (as task_share left it) kept where the yield takes the
   /// joint acceleration bounds first; 1: the yield gets only the room the task leaves.
   double yield_task_floor = 0.15;
+  /// One yield constraint per collision element of a link within ρ_0 of an obstacle (a
+  /// proximity per element: LinkProximity::yield_only for all but the nearest), as a contact
+  /// solver keeps a contact per feature; false: one per link and obstacle, on its nearest
+  /// element. The caller's scene query provides them (app::ClosedLoop does when this is set).
+  bool per_element = false;
 };
 
 struct ControllerOptions {
@@ -200,6 +207,10 @@ struct LinkProximity {
   Eigen::Vector3d p_link = Eigen::Vector3d::Zero();      ///< witness point on the link, m
   Eigen::Vector3d p_obstacle = Eigen::Vector3d::Zero();  ///< witness point on the obstacle, m
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     ///< unit, from obstacle to link
+  int element = 0;  ///< the link's collision element the witness point is on
+  /// Another element of a link already reported for this obstacle: a constraint of the safety
+  /// yield only (the field acts once per link and obstacle, on its nearest element).
+  bool yield_only = false;
 };
 
 /// What the controller did for one link–obstacle pair within ρ_0 in the last tick.
@@ -216,6 +227,8 @@ struct LinkAvoidance {
   /// rad: angle between F_obs and the span of the controllable directions (0: they agree).
   double angle = 0.0;
   double activation = 0.0;  ///< λ of `safety` priority (0: the task keeps precedence)
+  int element = 0;          ///< as LinkProximity::element
+  bool yield_only = false;  ///< as LinkProximity::yield_only (no field force)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, from obstacle to link
   /// ρ̇, m/s: the pair's distance rate (the distance's change since the last tick, filtered;
   /// the link's own speed along the normal for a pair seen first or without a period). Safety

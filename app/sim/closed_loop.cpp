@@ -98,11 +98,20 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, AvoidanceMode mode)
   query_.cutoff = scenario.controller.field.rho0;
   sample_query_.cutoff = scenario.controller.field.rho0;
   sample_query_.nearest_per_link = true;
+  // avoidance.yield_per_element under safety priority: the yield keeps a constraint per
+  // collision element of a link (the field, one per link and obstacle, is as it was).
+  const bool per_element = scenario.controller.priority.priority == core::Priority::kSafety &&
+                           scenario.controller.priority.per_element;
+  query_.per_element = per_element;
+  sample_query_.per_element = per_element;
   for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
     if (scenario.obstacles[o].motion.kind != MotionKind::kStatic)
       moving_obstacles_.push_back(static_cast<int>(o));
   }
-  const size_t pairs = scene_->link_count() * std::max<size_t>(1, scenario.obstacles.size());
+  size_t elements = 0;  // every link's collision elements, for a proximity per element
+  for (int slot = 0; slot < scene_->link_count(); ++slot)
+    elements += static_cast<size_t>(scene_->element_count(slot));
+  const size_t pairs = elements * std::max<size_t>(1, scenario.obstacles.size());
   proximities_.reserve(pairs);
   control_.active.reserve(std::max(control_.active.capacity(), pairs));
   control_.active_previous.reserve(control_.active.capacity());
@@ -171,6 +180,15 @@ void ClosedLoop::tick(bool sample) {
     if (!field_acts_on_[pair.link] || !(pair.distance < rho0)) continue;
     proximities_.push_back(
         {pair.link, pair.obstacle, pair.distance, pair.p_link_W, pair.p_obstacle_W, pair.normal_W});
+    proximities_.back().element = pair.element;
+  }
+  for (const collision::LinkObstacleDistance& other : scene_data_.elements) {
+    if (!other.computed || !field_acts_on_[other.link] || !(other.distance < rho0)) continue;
+    core::LinkProximity p{other.link,     other.obstacle,     other.distance,
+                          other.p_link_W, other.p_obstacle_W, other.normal_W};
+    p.element = other.element;
+    p.yield_only = true;
+    proximities_.push_back(p);
   }
   // 4–5. Control (the tracking task's target moves with t).
   control_.tracking.target_offset = options_.tracking.target_offset(t);

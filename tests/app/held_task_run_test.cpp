@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/files/scenario.hpp"
+#include "app/files/sweep.hpp"
 #include "app/sim/run.hpp"
 #include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
@@ -349,6 +350,21 @@ TEST(Priority, TheYieldAccelerationKeepsAFastObstacleClear) {
   }
   scenario.controller.priority.yield_acceleration = 0.05;
   EXPECT_GT(run(scenario).contact_steps, 0);
+}
+
+// poses_and_links_safety's variant 196: a sphere at 17 cm/s at the forearm, whose link 5 is two
+// capsules. With one yield constraint per link and obstacle, the yield holds one capsule clear
+// and the other, once the nearest, is already closing fast: unprojected, the sphere touches.
+// With a constraint per element (avoidance.yield_per_element) both modes keep it clear, within
+// the limits.
+TEST(Priority, AYieldConstraintPerElementKeepsBothCapsulesOfALinkClear) {
+  const Sweep sweep = load_sweep(test::source_path("scenarios/sweeps/poses_and_links_safety.yaml"));
+  Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(196), 196);
+  ASSERT_FALSE(scenario.controller.priority.per_element);
+  EXPECT_GT(run(scenario, AvoidanceMode::kUnprojected).contact_steps, 0);
+  scenario.controller.priority.per_element = true;
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario))
+    EXPECT_GT(s.min_clearance_m, 0.002);
 }
 
 // A payload the controller does not know, and a controller whose masses are off: with the
