@@ -291,6 +291,7 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
       continue;
     }
     if (!(p.distance < options.field.rho0)) continue;
+    if (p.yield_only && options.priority.priority != Priority::kSafety) continue;  // no yield
     LinkAvoidance out;
     out.link = p.link;
     out.obstacle = p.obstacle;
@@ -299,7 +300,6 @@ int avoidance_terms(const Model& model, const ControllerOptions& options, Contro
     out.normal = p.normal;
     out.element = p.element;
     out.yield_only = p.yield_only;
-    if (p.yield_only && options.priority.priority != Priority::kSafety) continue;
     out.raw_force = p.yield_only ? Eigen::Vector3d::Zero()
                                  : repulsive_force(p.distance, p.normal, options.field);
     world_point_jacobian(model, d, p.link, p.p_link, data.j_s);
