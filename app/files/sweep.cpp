@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -306,6 +307,29 @@ std::optional<SweepApproach> read_approach(MapReader& top, const Scenario& base,
   ap.speed = a.number("speed", ap.speed, positive, "a speed > 0 (m/s)");
   ap.clearance = a.number(
       "clearance", 0.0, [](double x) { return x >= 0 && x <= 1; }, "a distance in [0, 1] (m)");
+  const YAML::Node stop = a.take("stop_before");
+  if (stop.IsDefined()) {
+    if (!stop.IsMap()) {
+      a.fail(stop, "stop_before",
+             "expected {links: [NAME, ...], distance: D (m)}, got " + describe(stop));
+    }
+    MapReader sb(a.file(), stop, a.qualified("stop_before"));
+    const YAML::Node links = sb.take("links");
+    if (!links.IsDefined())
+      sb.fail_at_key("links", "required: the links the obstacle stops before");
+    if (!links.IsSequence() || links.size() == 0) {
+      sb.fail(links, "links", "expected a non-empty list of link names, got " + describe(links));
+    }
+    for (const YAML::Node& name : links) {
+      const int link = name.IsScalar() ? base.model.link_index(name.Scalar()) : -1;
+      if (link < 0) sb.fail(name, "links", "expected a link of the robot, got " + describe(name));
+      ap.stop_links.push_back(link);
+    }
+    if (!sb.has("distance")) sb.fail_at_key("distance", "required: how far short it stops (m)");
+    ap.stop_distance = sb.number(
+        "distance", 0.0, [](double x) { return x >= 0 && x <= 1; }, "a distance in [0, 1] (m)");
+    sb.finish();
+  }
   a.finish();
   return ap;
 }
@@ -472,14 +496,17 @@ class StartClearance {
     for (int l = 0; l < static_cast<int>(s.model.links.size()); ++l)
       links_.push_back(core::link_pose(s.model, kinematics, l));
   }
-  double at(const Eigen::Vector3d& position) {
+  /// To every link, or (`only` not empty) to those links alone.
+  double at(const Eigen::Vector3d& position, const std::vector<int>& only = {}) {
     pose_.translation() = position;
     collision::QueryOptions options;
     options.cutoff = std::numeric_limits<double>::infinity();
     collision::compute_distances(*scene_, data_, links_, {pose_}, options);
     double nearest = std::numeric_limits<double>::infinity();
-    for (const collision::LinkObstacleDistance& pair : data_.nearest)
-      nearest = std::min(nearest, pair.distance);
+    for (const collision::LinkObstacleDistance& pair : data_.nearest) {
+      if (only.empty() || std::find(only.begin(), only.end(), pair.link) != only.end())
+        nearest = std::min(nearest, pair.distance);
+    }
     return nearest;
   }
 
@@ -507,6 +534,34 @@ double start_offset(const Scenario& s, StartClearanceScenes& scenes, const Obsta
     }
   }
   return offset;
+}
+
+// m: how far along `direction` from `start` the obstacle may travel, at most `travel`, before
+// its hull first comes within `approach.stop_distance` of one of `approach.stop_links` at q0:
+// stepped in 2.5 mm, then bisected to 0.1 mm (0 where it starts nearer).
+double travel_before_stop(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o,
+                          const SweepApproach& approach, const Eigen::Vector3d& start,
+                          const Eigen::Vector3d& direction, double travel) {
+  StartClearance distance(s, scenes, o);
+  const auto clear = [&](double t) {
+    return distance.at(start + t * direction, approach.stop_links) >= approach.stop_distance;
+  };
+  if (!clear(0.0)) return 0.0;
+  constexpr double kStep = 0.0025, kTolerance = 1e-4;
+  double reached = 0.0;
+  while (reached < travel) {
+    const double next = std::min(travel, reached + kStep);
+    if (!clear(next)) {
+      double stopped = next;
+      while (stopped - reached > kTolerance) {
+        const double mid = 0.5 * (reached + stopped);
+        (clear(mid) ? reached : stopped) = mid;
+      }
+      return reached;
+    }
+    reached = next;
+  }
+  return travel;
 }
 
 // The obstacle's mesh and motion after `change`: an approach replaces the motion by a straight
@@ -537,11 +592,16 @@ void change_obstacle(const ObstacleChange& change, const Scenario& s, const File
                                             approach->clearance)
                              : 0.0;
     o.pose.translation() += extra * d;
+    double travel = approach->travel + extra;
+    if (!approach->stop_links.empty()) {
+      travel = travel_before_stop(s, *change.clearance_scenes, o, *approach, o.pose.translation(),
+                                  -d, travel);
+    }
     o.motion = ObstacleMotion{};
     o.motion.kind = MotionKind::kLinear;
     o.motion.velocity = -v * d;
     o.motion.start_time = approach->start;
-    o.motion.stop_time = approach->start + (approach->travel + extra) / v;
+    o.motion.stop_time = approach->start + travel / v;
     return;
   }
   if (change.offset) {

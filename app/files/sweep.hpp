@@ -67,6 +67,13 @@ struct SweepApproach {
   /// start moves out along the approach line (and its travel grows alike, so that it ends
   /// where it would have); 0: off.
   double clearance = 0.0;
+  /// Links (indices into core::Model::links) the obstacle must not be driven into: its travel
+  /// ends where its hull would first come within `stop_distance` of one of them at the
+  /// variant's q0 (`stop_before: {links: [...], distance: D}`); empty: off. For the links no
+  /// joint can move out of an obstacle's way (a Panda's base and shoulder), whose contact no
+  /// controller could prevent.
+  std::vector<int> stop_links;
+  double stop_distance = 0.0;  ///< m
 };
 
 /// The arm-and-one-obstacle scenes `approach.clearance` measures with, one per obstacle mesh,

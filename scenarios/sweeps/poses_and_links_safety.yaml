@@ -21,6 +21,10 @@ approach:
   travel: 0.23
   start: 0.5
   clearance: 0.16      # m: starts beyond rho0 of every link (moved out along its line if need be)
+  # The base and the shoulder (links 0-2), which only joint 1 moves, turning the whole arm: an
+  # obstacle driven into them touches whatever the controller does (link 1's volume is the same
+  # at every q), so it stops short of them, outside the safety yield's critical distance.
+  stop_before: {links: [panda_link0, panda_link1, panda_link2], distance: 0.04}
 sample: {type: random, count: 200, seed: 20261215}
 parameters:
   azimuth_deg: {from: -180, to: 180}

@@ -149,6 +149,72 @@ parameters: {azimuth_deg: [0]}
             std::string::npos);
 }
 
+// approach.stop_before: an obstacle driven at the base stops where its hull comes within the
+// distance of the listed links (link 1's capsule: radius 0.06 about joint 1's axis, from z = 0 to
+// 0.283 m; the sphere's radius 0.05); a path that never comes near them keeps its travel.
+TEST_F(SweepFile, StopBeforeEndsATravelIntoTheBaseShortOfIt) {
+  const auto variant = [&](const std::string& stop, double elevation_deg) {
+    const Sweep sweep = load(R"(name: stop
+scenario: base.yaml
+approach: {target: [0, 0, 0.2], distance: 0.5, travel: 0.5, start: 0.5)" +
+                             stop + R"(}
+parameters:
+  elevation_deg: [)" + std::to_string(elevation_deg) +
+                             R"(]
+  speed: [0.1]
+)");
+    return sweep_variant(sweep, sweep_points(sweep)[0], 0).obstacles[0];
+  };
+  const auto end_point = [](const ObstacleSpec& o) {
+    return Eigen::Vector3d(o.pose.translation() +
+                           (o.motion.stop_time - o.motion.start_time) * o.motion.velocity);
+  };
+  const std::string stop = ", stop_before: {links: [panda_link0, panda_link1], distance: 0.04}";
+  // Level from +x onto link 1's axis: it would end on the axis; it stops 0.06 + 0.05 + 0.04 out.
+  const ObstacleSpec level = variant(stop, 0.0);
+  EXPECT_TRUE(
+      test::CompareMatrices(end_point(variant("", 0.0)), Eigen::Vector3d(0, 0, 0.2), 1e-12));
+  EXPECT_NEAR(end_point(level).x(), 0.15, 5e-4);  // the faceted sphere's hull is 0.2 mm inside
+  EXPECT_NEAR(end_point(level).y(), 0.0, 1e-12);
+  EXPECT_NEAR(end_point(level).z(), 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(level.motion.velocity.norm(), 0.1);  // the speed stays, the stop comes earlier
+  EXPECT_NEAR(level.motion.stop_time, 0.5 + (0.5 - 0.15) / 0.1, 5e-3);
+  // From 60 deg above, aimed at the same point: it stops where its centre is 0.15 from the top
+  // of link 1's axis, (0, 0, 0.283), s out along its line: s² − 2 s (0.283 − 0.2) sin 60° +
+  // (0.283 − 0.2)² = 0.15².
+  const double lift = 0.283 - 0.2, sine = std::sqrt(3.0) / 2;
+  const double s = lift * sine + std::sqrt(lift * lift * sine * sine - lift * lift + 0.15 * 0.15);
+  const ObstacleSpec above = variant(stop, 60.0);
+  EXPECT_NEAR(above.motion.stop_time, 0.5 + (0.5 - s) / 0.1, 5e-3);
+  EXPECT_GT(end_point(above).z(), 0.283);
+  // With the stop far enough away to be reached at the start, the obstacle does not move.
+  EXPECT_EQ(variant(", stop_before: {links: [panda_link1], distance: 0.9}", 0.0).motion.stop_time,
+            0.5);
+  // Links it never comes near leave the travel as it was.
+  const ObstacleSpec far = variant(", stop_before: {links: [panda_link7], distance: 0.01}", 0.0);
+  EXPECT_EQ(far.motion.stop_time, variant("", 0.0).motion.stop_time);
+  const std::string bad = R"(scenario: base.yaml
+approach: {target: [0, 0, 0.5], distance: 0.3, stop_before: STOP}
+parameters: {azimuth_deg: [0]}
+)";
+  const auto error_with = [&](const std::string& text) {
+    std::string file = bad;
+    file.replace(file.find("STOP"), 4, text);
+    return error_of(file);
+  };
+  EXPECT_NE(error_with("{links: [panda_link9], distance: 0.04}")
+                .find("approach.stop_before.links: expected a link of the robot"),
+            std::string::npos);
+  EXPECT_NE(error_with("{links: [panda_link1]}").find("approach.stop_before.distance: required"),
+            std::string::npos);
+  EXPECT_NE(error_with("{links: [], distance: 0.04}").find("a non-empty list of link names"),
+            std::string::npos);
+  EXPECT_NE(error_with("{links: [panda_link1], distance: -1}")
+                .find("approach.stop_before.distance: expected a distance in [0, 1] (m)"),
+            std::string::npos);
+  EXPECT_NE(error_with("0.04").find("approach.stop_before: expected {links:"), std::string::npos);
+}
+
 const char* kRandom = R"(scenario: base.yaml
 modes: [projected, unprojected]
 sample: {type: random, count: 50, seed: SEED}
