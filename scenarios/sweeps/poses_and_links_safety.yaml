@@ -5,7 +5,8 @@
 # nor Fig. 5's), three links (the upper arm's capsule centre, the elbow, the forearm's capsule
 # centre), four meshes, directions from all around (elevation within 60 deg of level) and speeds
 # from 3 to 25 cm/s. Each obstacle starts 31 cm from the point it approaches and moves 23 cm
-# towards it: it would end overlapping the link had the arm stayed still.
+# towards it: it would end overlapping the link had the arm stayed still (unless it comes
+# within 4 cm of the base or the shoulder first, where it stops: stop_before below).
 #
 # Run: nsq sweep scenarios/sweeps/poses_and_links.yaml --jobs N  (strict priority; the same
 # variants under safety priority: sweeps/poses_and_links_safety.yaml). README ("Batches and
