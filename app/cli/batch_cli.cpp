@@ -221,8 +221,7 @@ int BatchCommands::run_sweep_command() const {
     item.scenario = sweep_variant(sweep, points[i], i);
     item.name = item.scenario->name;
     item.modes = sweep.modes;
-    for (const SweepValue& v : points[i])
-      item.extra.push_back(v.cell);
+    item.extra = sweep_cells(sweep, points[i], *item.scenario);
   });
   const std::vector<BatchRun> runs = batch_runs(items);
   std::cout << sweep.name << ": " << items.size() << " variants x " << sweep.modes.size()

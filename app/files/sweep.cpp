@@ -779,7 +779,20 @@ std::vector<std::string> sweep_columns(const Sweep& sweep) {
   std::vector<std::string> columns;
   for (const SweepRange& range : sweep.ranges)
     columns.push_back(std::string("sweep.") + parameter_key(range.parameter));
+  if (sweep.approach) columns.push_back("sweep.travel_m");
   return columns;
+}
+
+std::vector<std::string> sweep_cells(const Sweep& sweep, const std::vector<SweepValue>& point,
+                                     const Scenario& variant) {
+  std::vector<std::string> cells;
+  for (const SweepValue& v : point)
+    cells.push_back(v.cell);
+  if (sweep.approach && !variant.obstacles.empty()) {
+    const ObstacleMotion& motion = variant.obstacles[static_cast<size_t>(sweep.obstacle)].motion;
+    cells.push_back(number_cell((motion.stop_time - motion.start_time) * motion.velocity.norm()));
+  }
+  return cells;
 }
 
 }  // namespace nsq::app

@@ -126,7 +126,14 @@ size_t sweep_size(const Sweep& sweep);
 /// The base scenario with one point's values applied, named `<sweep name>_<index>`.
 Scenario sweep_variant(const Sweep& sweep, const std::vector<SweepValue>& point, size_t index);
 
-/// The extra summary.csv columns: `sweep.<key>` per range.
+/// The extra summary.csv columns: `sweep.<key>` per range, then, for a sweep with an approach,
+/// `sweep.travel_m` (how far the variant's obstacle moves, after approach.clearance and
+/// approach.stop_before).
 std::vector<std::string> sweep_columns(const Sweep& sweep);
+
+/// A variant's cells for sweep_columns: its point's values, then (with an approach) the
+/// travel of `variant`'s approaching obstacle (m).
+std::vector<std::string> sweep_cells(const Sweep& sweep, const std::vector<SweepValue>& point,
+                                     const Scenario& variant);
 
 }  // namespace nsq::app

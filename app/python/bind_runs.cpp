@@ -233,8 +233,7 @@ py::list sweep(const std::string& file, int jobs, const py::object& out,
       items[i].scenario = app::sweep_variant(sweep, points[i], i);
       items[i].name = items[i].scenario->name;
       items[i].modes = sweep.modes;
-      for (const app::SweepValue& v : points[i])
-        items[i].extra.push_back(v.cell);
+      items[i].extra = app::sweep_cells(sweep, points[i], *items[i].scenario);
     });
     runs = app::batch_runs(items);
     return app::run_batch(items, runs, options);

@@ -194,7 +194,9 @@ TEST_F(BatchCli, SweepWritesStatisticsAndItsShardsMerge) {
   EXPECT_NE(full.output.find("## projected against unprojected"), std::string::npos);
   const std::string csv = read(dir_ / "full" / "summary.csv");
   EXPECT_EQ(lines(csv), 9u);
-  EXPECT_NE(csv.find(",sweep.azimuth_deg,sweep.speed,error\n"), std::string::npos) << csv;
+  // The approach's travel follows the parameters (0.2 m: the distance, nothing moves or stops it).
+  EXPECT_NE(csv.find(",sweep.azimuth_deg,sweep.speed,sweep.travel_m,error\n"), std::string::npos)
+      << csv;
   EXPECT_NE(csv.find("small_0003"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "full" / "small_0002" / "projected" / "summary.json"));
   EXPECT_FALSE(fs::exists(dir_ / "full" / "small_0002" / "projected" / "timeseries.csv"));

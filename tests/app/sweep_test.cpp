@@ -83,8 +83,8 @@ TEST_F(SweepFile, GridHasTheProductOfTheValueCountsLastFastest) {
   EXPECT_EQ(points[1][0].cell, "0.0");
   EXPECT_EQ(points[2][0].cell, "90.0");
   EXPECT_EQ(points[7][0].cell, "270.0");
-  EXPECT_EQ(sweep_columns(sweep),
-            (std::vector<std::string>{"sweep.azimuth_deg", "sweep.speed", "sweep.rho0"}));
+  EXPECT_EQ(sweep_columns(sweep), (std::vector<std::string>{"sweep.azimuth_deg", "sweep.speed",
+                                                            "sweep.rho0", "sweep.travel_m"}));
   // The default modes are the base's.
   EXPECT_EQ(sweep.modes, sweep.base.avoidance.modes);
 }
@@ -179,6 +179,20 @@ parameters:
   EXPECT_NEAR(end_point(level).z(), 0.2, 1e-12);
   EXPECT_DOUBLE_EQ(level.motion.velocity.norm(), 0.1);  // the speed stays, the stop comes earlier
   EXPECT_NEAR(level.motion.stop_time, 0.5 + (0.5 - 0.15) / 0.1, 5e-3);
+  {  // summary.csv's sweep.travel_m says how far it went
+    const Sweep sweep = load(R"(name: stop
+scenario: base.yaml
+approach: {target: [0, 0, 0.2], distance: 0.5, travel: 0.5, start: 0.5)" +
+                             stop + R"(}
+parameters: {speed: [0.1]}
+)");
+    const auto point = sweep_points(sweep)[0];
+    const std::vector<std::string> cells =
+        sweep_cells(sweep, point, sweep_variant(sweep, point, 0));
+    ASSERT_EQ(cells.size(), 2u);
+    EXPECT_EQ(sweep_columns(sweep).back(), "sweep.travel_m");
+    EXPECT_NEAR(std::stod(cells[1]), 0.5 - 0.15, 5e-4);
+  }
   // From 60 deg above, aimed at the same point: it stops where its centre is 0.15 from the top
   // of link 1's axis, (0, 0, 0.283), s out along its line: s² − 2 s (0.283 − 0.2) sin 60° +
   // (0.283 − 0.2)² = 0.15².
