@@ -353,8 +353,9 @@ void bind_runs(py::module_& m) {
         py::arg("overrides") = py::none(),
         "Runs the sweep file `path` on `jobs` threads as `nsq sweep` does: a list of dicts, one\n"
         "per run in summary.csv's order, with name, mode, status ('ok', 'failed', ...), error,\n"
-        "parameters (the sweep.KEY cells) and summary (dict, or None). With `out`: each run's\n"
-        "summary.json, summary.csv and batch.json (the statistics are `nsq sweep`'s).\n"
+        "parameters (the sweep.KEY cells, with sweep.travel_m for an approach) and summary (dict,\n"
+        "or None). With `out`: each run's summary.json, summary.csv and batch.json (the\n"
+        "statistics are `nsq sweep`'s).\n"
         "`overrides`: a dict {KEY: value} set on the base scenario, as `nsq sweep --set`.");
 }
 
