@@ -519,10 +519,9 @@ class StartClearance {
 
 // m: how much farther out along `direction` than `start` the obstacle must start to be at least
 // `clearance` from every link at q0 (0 when it already is), in steps of 5 mm.
-double start_offset(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o,
+double start_offset(const Scenario& s, const ObstacleSpec& o, StartClearance& distance,
                     const Eigen::Vector3d& start, const Eigen::Vector3d& direction,
                     double clearance) {
-  StartClearance distance(s, scenes, o);
   constexpr double kStep = 0.005, kMaxOffset = 2.0;
   double offset = 0.0;
   while (distance.at(start + offset * direction) < clearance) {
@@ -539,10 +538,9 @@ double start_offset(const Scenario& s, StartClearanceScenes& scenes, const Obsta
 // m: how far along `direction` from `start` the obstacle may travel, at most `travel`, before
 // its hull first comes within `approach.stop_distance` of one of `approach.stop_links` at q0:
 // stepped in 2.5 mm, then bisected to 0.1 mm (0 where it starts nearer).
-double travel_before_stop(const Scenario& s, StartClearanceScenes& scenes, const ObstacleSpec& o,
-                          const SweepApproach& approach, const Eigen::Vector3d& start,
-                          const Eigen::Vector3d& direction, double travel) {
-  StartClearance distance(s, scenes, o);
+double travel_before_stop(StartClearance& distance, const SweepApproach& approach,
+                          const Eigen::Vector3d& start, const Eigen::Vector3d& direction,
+                          double travel) {
   const auto clear = [&](double t) {
     return distance.at(start + t * direction, approach.stop_links) >= approach.stop_distance;
   };
@@ -587,16 +585,18 @@ void change_obstacle(const ObstacleChange& change, const Scenario& s, const File
     }
     o.pose.translation() =
         target + change.offset.value_or(Eigen::Vector3d::Zero()) + approach->distance * d;
-    const double extra = approach->clearance > 0
-                             ? start_offset(s, *change.clearance_scenes, o, o.pose.translation(), d,
-                                            approach->clearance)
-                             : 0.0;
+    // One measure of the hull against the arm at q0 serves the start's clearance and the stop.
+    std::optional<StartClearance> distance;
+    if (approach->clearance > 0 || !approach->stop_links.empty())
+      distance.emplace(s, *change.clearance_scenes, o);
+    const double extra =
+        approach->clearance > 0
+            ? start_offset(s, o, *distance, o.pose.translation(), d, approach->clearance)
+            : 0.0;
     o.pose.translation() += extra * d;
     double travel = approach->travel + extra;
-    if (!approach->stop_links.empty()) {
-      travel = travel_before_stop(s, *change.clearance_scenes, o, *approach, o.pose.translation(),
-                                  -d, travel);
-    }
+    if (!approach->stop_links.empty())
+      travel = travel_before_stop(*distance, *approach, o.pose.translation(), -d, travel);
     o.motion = ObstacleMotion{};
     o.motion.kind = MotionKind::kLinear;
     o.motion.velocity = -v * d;
