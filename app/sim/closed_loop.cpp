@@ -64,6 +64,15 @@ std::unique_ptr<collision::Scene> make_scene(const Scenario& scenario,
   return scene;
 }
 
+// What the controller is given of a computed link–obstacle distance.
+core::LinkProximity proximity(const collision::LinkObstacleDistance& pair, bool yield_only) {
+  core::LinkProximity p{pair.link,     pair.obstacle,     pair.distance,
+                        pair.p_link_W, pair.p_obstacle_W, pair.normal_W};
+  p.element = pair.element;
+  p.yield_only = yield_only;
+  return p;
+}
+
 }  // namespace
 
 Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
@@ -178,17 +187,11 @@ void ClosedLoop::tick(bool sample) {
     if (!pair.computed) continue;
     clearance_ = std::min(clearance_, pair.distance);
     if (!field_acts_on_[pair.link] || !(pair.distance < rho0)) continue;
-    proximities_.push_back(
-        {pair.link, pair.obstacle, pair.distance, pair.p_link_W, pair.p_obstacle_W, pair.normal_W});
-    proximities_.back().element = pair.element;
+    proximities_.push_back(proximity(pair, false));
   }
   for (const collision::LinkObstacleDistance& other : scene_data_.elements) {
     if (!other.computed || !field_acts_on_[other.link] || !(other.distance < rho0)) continue;
-    core::LinkProximity p{other.link,     other.obstacle,     other.distance,
-                          other.p_link_W, other.p_obstacle_W, other.normal_W};
-    p.element = other.element;
-    p.yield_only = true;
-    proximities_.push_back(p);
+    proximities_.push_back(proximity(other, true));
   }
   // 4–5. Control (the tracking task's target moves with t).
   control_.tracking.target_offset = options_.tracking.target_offset(t);
