@@ -106,6 +106,11 @@ TEST_F(SweepFile, ApproachPlacesTheObstacleOnTheGivenSide) {
   EXPECT_TRUE(v.expect.empty());
 }
 
+// Where an obstacle's linear motion ends (its start plus velocity times its duration).
+Eigen::Vector3d end_point(const ObstacleSpec& o) {
+  return o.pose.translation() + (o.motion.stop_time - o.motion.start_time) * o.motion.velocity;
+}
+
 // approach.clearance: a start nearer the arm than the clearance moves out along the approach
 // line, the travel grows alike (the end point stays); one already clear is left alone.
 TEST_F(SweepFile, ClearanceMovesAStartNearTheArmOutAlongItsLine) {
@@ -119,10 +124,6 @@ parameters:
   speed: [0.1]
 )");
     return sweep_variant(sweep, sweep_points(sweep)[0], 0).obstacles[0];
-  };
-  const auto end_point = [](const ObstacleSpec& o) {
-    return Eigen::Vector3d(o.pose.translation() +
-                           (o.motion.stop_time - o.motion.start_time) * o.motion.velocity);
   };
   const ObstacleSpec off = variant("");
   const ObstacleSpec already = variant(", clearance: 0.01", "0.3");
@@ -153,21 +154,21 @@ parameters: {azimuth_deg: [0]}
 // distance of the listed links (link 1's capsule: radius 0.06 about joint 1's axis, from z = 0 to
 // 0.283 m; the sphere's radius 0.05); a path that never comes near them keeps its travel.
 TEST_F(SweepFile, StopBeforeEndsATravelIntoTheBaseShortOfIt) {
-  const auto variant = [&](const std::string& stop, double elevation_deg) {
-    const Sweep sweep = load(R"(name: stop
+  const auto stop_sweep = [&](const std::string& stop, double elevation_deg) {
+    return load(R"(name: stop
 scenario: base.yaml
 approach: {target: [0, 0, 0.2], distance: 0.5, travel: 0.5, start: 0.5)" +
-                             stop + R"(}
+                stop + R"(}
 parameters:
-  elevation_deg: [)" + std::to_string(elevation_deg) +
-                             R"(]
+  elevation_deg: [)" +
+                std::to_string(elevation_deg) +
+                R"(]
   speed: [0.1]
 )");
-    return sweep_variant(sweep, sweep_points(sweep)[0], 0).obstacles[0];
   };
-  const auto end_point = [](const ObstacleSpec& o) {
-    return Eigen::Vector3d(o.pose.translation() +
-                           (o.motion.stop_time - o.motion.start_time) * o.motion.velocity);
+  const auto variant = [&](const std::string& stop, double elevation_deg) {
+    const Sweep sweep = stop_sweep(stop, elevation_deg);
+    return sweep_variant(sweep, sweep_points(sweep)[0], 0).obstacles[0];
   };
   const std::string stop = ", stop_before: {links: [panda_link0, panda_link1], distance: 0.04}";
   // Level from +x onto link 1's axis: it would end on the axis; it stops 0.06 + 0.05 + 0.04 out.
@@ -179,19 +180,14 @@ parameters:
   EXPECT_NEAR(end_point(level).z(), 0.2, 1e-12);
   EXPECT_DOUBLE_EQ(level.motion.velocity.norm(), 0.1);  // the speed stays, the stop comes earlier
   EXPECT_NEAR(level.motion.stop_time, 0.5 + (0.5 - 0.15) / 0.1, 5e-3);
-  {  // summary.csv's sweep.travel_m says how far it went
-    const Sweep sweep = load(R"(name: stop
-scenario: base.yaml
-approach: {target: [0, 0, 0.2], distance: 0.5, travel: 0.5, start: 0.5)" +
-                             stop + R"(}
-parameters: {speed: [0.1]}
-)");
+  {  // summary.csv's sweep.travel_m, after the elevation and speed cells, says how far it went
+    const Sweep sweep = stop_sweep(stop, 0.0);
     const auto point = sweep_points(sweep)[0];
     const std::vector<std::string> cells =
         sweep_cells(sweep, point, sweep_variant(sweep, point, 0));
-    ASSERT_EQ(cells.size(), 2u);
+    ASSERT_EQ(cells.size(), 3u);
     EXPECT_EQ(sweep_columns(sweep).back(), "sweep.travel_m");
-    EXPECT_NEAR(std::stod(cells[1]), 0.5 - 0.15, 5e-4);
+    EXPECT_NEAR(std::stod(cells[2]), 0.5 - 0.15, 5e-4);
   }
   // From 60 deg above, aimed at the same point: it stops where its centre is 0.15 from the top
   // of link 1's axis, (0, 0, 0.283), s out along its line: s² − 2 s (0.283 − 0.2) sin 60° +
