@@ -166,7 +166,7 @@ ControllerData::ControllerData(const Model& model)
   j_critical = Eigen::RowVectorXd::Zero(n);
   for (Eigen::VectorXd* v :
        {&tau_task, &tau_task_bias, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
-        &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi})
+        &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi, &tau_others})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
   active_previous.reserve(active.capacity());
@@ -350,22 +350,38 @@ void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
 // = Σ J_n,iᵀ f_i. The f_i are solved together (projected Gauss–Seidel on ρ̈ = ρ̈_rest + G f, G = J_n
 // A⁻¹ J_nᵀ, as a contact solver does), so that one link's yield does not push another into its
 // obstacle; ρ̈_rest = J_n A⁻¹ (τ_task − h − g + τ̂_ext) + n·J̇ q̇ is the normal acceleration without
-// them. At most kMaxDof pairs (those first in data.active) take part. Adds to data.tau_direct
-// (zeroed by the caller) and fills each pair's yield_acceleration.
-void yield_avoidance(const Model& model, const ControllerOptions& options, ControllerData& data,
-                     const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g) {
+// them. With PriorityOptions::yield_joint_bounds every joint is a row too, a box constraint on its
+// acceleration (the joint bounds, against the acceleration of everything else in the command:
+// the task, τ̂_ext and `others`, the damping, field and posture torque) held by a torque μ_j of
+// its own motor, itself boxed so that the joint's whole torque stays within its limit and the
+// torque rate from the last tick's; the joint rows are swept last, alone, so that where the
+// normals and the bounds cannot all hold, the bounds do. τ_direct then adds Σ μ_j e_j, and the
+// yield needs no limit scale: a joint at a bound no longer scales the whole yield down (the
+// velocity-limited joint 1 of an upper arm near vertical took the yield of joint 2 with it).
+// This is saturation in the null space (Flacco, De Luca & Khatib 2015) with the yield as the
+// task the saturated joints are taken from. At most kMaxDof pairs, or kMaxDof − n with the
+// joint rows (those first in data.active), take part. Adds to data.tau_direct (zeroed by the
+// caller), fills each pair's yield_acceleration, and returns whether the joint rows took part.
+bool yield_avoidance(const Model& model, const ControllerOptions& options, ControllerData& data,
+                     const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
+                     const Eigen::VectorXd& others, double dt) {
   const PriorityOptions& priority = options.priority;
   const double omega = priority.yield_bandwidth;
   const double relax = 2.0 * priority.yield_acceleration;
   const int n = model.nq();
-  JointMatrix rows(n, kMaxDof), weighted(n, kMaxDof);  // J_n,iᵀ and A⁻¹ J_n,iᵀ per column
-  JointVector target(kMaxDof), force(kMaxDof);
+  const bool joint_rows = priority.yield_joint_bounds;
+  const int most_pairs = joint_rows ? kMaxDof - n : kMaxDof;
+  // Per row (the pairs first, then the joints): its torque direction (J_n,iᵀ or e_j), A⁻¹ of it,
+  // and its bounds on the row's added acceleration: [target, inf) for a pair, [lo, hi] and the
+  // torque box [lo_tau, hi_tau] for a joint.
+  JointMatrix rows(n, kMaxDof), weighted(n, kMaxDof);
+  JointVector lo(kMaxDof), hi(kMaxDof), lo_tau(kMaxDof), hi_tau(kMaxDof), force(kMaxDof);
   std::array<LinkAvoidance*, kMaxDof> pairs{};
   data.tau_base = data.tau_task - h_plus_g + data.tau_external;  // scratch: the rest's torque
   bias_accelerations(model, data.dynamics, v);  // one pass for every pair's J̇ q̇
   int m = 0;
   for (LinkAvoidance& pair : data.active) {
-    if (!(pair.activation > 0.0) || m == kMaxDof) continue;
+    if (!(pair.activation > 0.0) || m == most_pairs) continue;
     world_point_jacobian(model, data.dynamics, pair.link, pair.point, data.j_s);
     rows.col(m).noalias() = data.j_s.transpose() * pair.normal;
     data.accel_step = rows.col(m);
@@ -379,31 +395,70 @@ void yield_avoidance(const Model& model, const ControllerOptions& options, Contr
         std::min(0.5 * omega * (priority.critical_distance - pair.distance), priority.yield_speed);
     const double desired = std::clamp(2.0 * omega * (separation - pair.distance_rate), 0.0,
                                       priority.yield_acceleration);
-    target[m] = desired - (1.0 - pair.activation) * relax - rest;  // what the forces must add
+    lo[m] = desired - (1.0 - pair.activation) * relax - rest;  // what the forces must add
     force[m] = 0.0;
     pairs[m] = &pair;
     ++m;
   }
-  if (m == 0) return;
+  const int pair_count = m;
+  if (pair_count == 0) return false;
+  if (joint_rows) {
+    data.accel_base = data.tau_base + others;
+    data.llt.solveInPlace(data.accel_base);  // everything else's joint acceleration
+    data.accel_step = data.tau_external + data.tau_task_bias;
+    data.llt.solveInPlace(data.accel_step);  // what no scaling touches: it may stay where it is
+    const double rate = options.limits.torque_rate * dt;
+    for (int j = 0; j < n; ++j, ++m) {
+      rows.col(m).setZero();
+      rows(j, m) = 1.0;
+      weighted.col(m) = rows.col(m);
+      data.llt.solveInPlace(weighted.col(m));
+      lo[m] = std::min(data.accel_bound_lo[j], data.accel_step[j]) - data.accel_base[j];
+      hi[m] = std::max(data.accel_bound_hi[j], data.accel_step[j]) - data.accel_base[j];
+      double t_lo = -options.torque_limits[j], t_hi = options.torque_limits[j];
+      if (rate > 0.0) {
+        t_lo = std::max(t_lo, data.tau_previous[j] - rate);
+        t_hi = std::min(t_hi, data.tau_previous[j] + rate);
+      }
+      const double rest = data.tau_task[j] + others[j];
+      lo_tau[m] = t_lo - rest;
+      hi_tau[m] = std::max(t_hi, t_lo) - rest;
+      force[m] = 0.0;
+    }
+  }
   JointMatrix coupling(m, m);  // G
   coupling.noalias() = rows.leftCols(m).transpose() * weighted.leftCols(m);
-  for (int sweep = 0; sweep < 16; ++sweep) {
-    double change = 0.0;
-    for (int i = 0; i < m; ++i) {
-      const double added = coupling.row(i).dot(force.head(m));
-      const double next = std::max(0.0, force[i] + (target[i] - added) / coupling(i, i));
-      change = std::max(change, std::abs(next - force[i]));
-      force[i] = next;
+  // One Gauss–Seidel step of row i: its force moved to where its own bounds hold.
+  const auto relaxed = [&](int i) {
+    const double added = coupling.row(i).dot(force.head(m));
+    if (i < pair_count) return std::max(0.0, force[i] + (lo[i] - added) / coupling(i, i));
+    const double next = std::min(std::max(0.0, force[i] + (lo[i] - added) / coupling(i, i)),
+                                 force[i] + (hi[i] - added) / coupling(i, i));
+    const int j = i - pair_count;
+    const double pushed = rows.row(j).head(pair_count).dot(force.head(pair_count));
+    return std::clamp(next, lo_tau[i] - pushed, hi_tau[i] - pushed);
+  };
+  const auto sweep_rows = [&](int first, int sweeps) {
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      double change = 0.0;
+      for (int i = first; i < m; ++i) {
+        const double next = relaxed(i);
+        change = std::max(change, std::abs(next - force[i]));
+        force[i] = next;
+      }
+      if (change < 1e-9) break;
     }
-    if (change < 1e-9) break;
-  }
-  data.accel_step.setZero();  // the yield's joint acceleration A⁻¹ J_nᵀ f
+  };
+  sweep_rows(0, 32);
+  sweep_rows(pair_count, 64);  // the joint bounds last: where not all rows hold, these do
+  data.accel_step.setZero();   // the yield's joint acceleration
   for (int i = 0; i < m; ++i) {
     data.tau_direct.noalias() += force[i] * rows.col(i);
     data.accel_step.noalias() += force[i] * weighted.col(i);
   }
-  for (int i = 0; i < m; ++i)
+  for (int i = 0; i < pair_count; ++i)
     pairs[i]->yield_acceleration = rows.col(i).dot(data.accel_step);
+  return joint_rows;
 }
 
 // The speeds [v_lo, v_hi] joint i may have at q: `fraction` of its velocity limit, and the speed
@@ -820,16 +875,33 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   const int critical = avoidance_terms(model, options, data, proximities, v, dt);
   data.tau_direct.setZero();
   joint_acceleration_bounds(model, options.limits, data, v);
+  if (options.tracking.enabled()) track_target(model, options, data, v);
+  // Null-space damping, always whole: −N_Pᵀ (D q̇ + A K_N q̇).
+  data.tau_null.noalias() = -options.null_inertia_damping * (a * v);
+  data.tau_null -= options.null_damping * v;
+  data.tau_damping.noalias() = data.projector.transpose * data.tau_null;
+  if (options.posture.enabled()) {
+    data.tau_posture = posture_torque(options.posture, data.projector, d.q, v);
+  }
+  bool yield_kept_bounds = false;
   if (critical >= 0) {
+    // What the yield's joint rows see of the rest of the command besides the task.
+    if (options.mode == AvoidanceMode::kFull) {
+      data.tau_others = data.tau_secondary;
+    } else {
+      data.tau_others.noalias() = data.projector.transpose * data.tau_secondary;
+    }
+    data.tau_others += data.tau_damping;
+    if (options.posture.enabled()) data.tau_others += data.tau_posture;
     yield_task(data, h_plus_g);
     if (options.priority.task_share < 1.0) {
       scale_task_to_bounds(model, data, h_plus_g, data.activation, options.priority.task_share);
     }
-    yield_avoidance(model, options, data, v, h_plus_g);
+    yield_kept_bounds = yield_avoidance(model, options, data, v, h_plus_g, data.tau_others, dt);
     if (options.priority.yield_task_floor < 1.0 &&
         yield_before_task(model, data, h_plus_g, options.priority.yield_task_floor)) {
-      data.tau_direct.setZero();
-      yield_avoidance(model, options, data, v, h_plus_g);  // against the task it now has
+      data.tau_direct.setZero();  // solved again against the task it now has
+      yield_kept_bounds = yield_avoidance(model, options, data, v, h_plus_g, data.tau_others, dt);
     }
   } else if (options.priority.priority == Priority::kStrict &&
              options.limits.recovery_share < 1.0 &&
@@ -838,12 +910,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     // The task recovering from a push (its error beyond the clamp): scaled to the bounds too.
     scale_task_to_bounds(model, data, h_plus_g, 1.0, options.limits.recovery_share);
   }
-  if (options.tracking.enabled()) track_target(model, options, data, v);
 
-  // Null-space damping, always whole: −N_Pᵀ (D q̇ + A K_N q̇).
-  data.tau_null.noalias() = -options.null_inertia_damping * (a * v);
-  data.tau_null -= options.null_damping * v;
-  data.tau_damping.noalias() = data.projector.transpose * data.tau_null;
   // The avoidance torque this tick wants, scaled by the share s the joint bounds allow; the
   // torque then moves from the last tick's avoidance torque (re-projected) towards it by the
   // share r the torque limits and rate allow.
@@ -854,12 +921,16 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
     data.tau_step += data.tau_direct;
   }
   // The posture task (eq. 5), already in the range of N_Pᵀ, is limited with the avoidance.
-  if (options.posture.enabled()) {
-    data.tau_posture = posture_torque(options.posture, data.projector, d.q, v);
-    data.tau_step += data.tau_posture;
-  }
+  if (options.posture.enabled()) data.tau_step += data.tau_posture;
   data.tau_base = data.tau_task + data.tau_damping;
-  data.limit_scale = kinematic_scale(model, data, h_plus_g, a);
+  // A yield that kept the joint bounds itself (with everything else in the command) is not
+  // scaled again.
+  if (yield_kept_bounds) {
+    data.tau_brake.setZero();
+    data.limit_scale = 1.0;
+  } else {
+    data.limit_scale = kinematic_scale(model, data, h_plus_g, a);
+  }
   data.tau_avoidance = data.limit_scale * data.tau_step;
   if (options.mode == AvoidanceMode::kFull) {
     data.tau_base += data.tau_avoidance_previous;

@@ -62,6 +62,12 @@
 // the yield is solved again against it (with the task first, a task whose damping of the
 // yielding end effector filled a joint's bounds left no scale of the yield within them, and the
 // yield was switched off as the obstacle closed in: held/forearm_yield_first.yaml). With
+// PriorityOptions::yield_joint_bounds (the default) the yield keeps the joint acceleration
+// bounds itself, a box constraint per joint solved with the normals and held by that joint's own
+// motor within its torque limit and rate, so that the limit scale no longer scales it: one joint
+// at a bound (joint 1 at its velocity bound, joint 6 at its position limit) leaves the other
+// joints to the yield instead of taking all of it (saturation in the null space, Flacco et al.
+// 2015, with the yield as the task the saturated joints are taken from). With
 // PriorityOptions::per_element the yield has a constraint per collision element of a link (the
 // caller's proximities marked yield_only for all but the nearest, which alone gets the field).
 // The activation-weighted blend of a task hierarchy follows Dietrich, Wimböck, Albu-Schäffer &
@@ -162,6 +168,10 @@ struct PriorityOptions {
   /// solver keeps a contact per feature; false: one per link and obstacle, on its nearest
   /// element. The caller's scene query provides them (app::ClosedLoop does when this is set).
   bool per_element = false;
+  /// The yield keeps every joint's acceleration bounds itself (a torque of the joint's own motor
+  /// per bound, solved with the normals), so that one joint at a bound does not scale the whole
+  /// yield down; false: the limit scale scales it with the rest of the avoidance torque.
+  bool yield_joint_bounds = true;
 };
 
 struct ControllerOptions {
@@ -295,6 +305,7 @@ struct ControllerData {
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
   Eigen::VectorXd tau_null, tau_secondary, v_task;
+  Eigen::VectorXd tau_others;  ///< damping, field and posture torque the yield's joint rows see
   Eigen::LLT<Eigen::MatrixXd> llt;
 };
 

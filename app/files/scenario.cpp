@@ -477,6 +477,7 @@ void read_avoidance(MapReader& top, Scenario& s) {
       "yield_task_floor", priority.yield_task_floor, [](double x) { return x >= 0 && x <= 1; },
       "a share in [0, 1] (1: the yield gets only the room the task leaves)");
   priority.per_element = r.boolean("yield_per_element", priority.per_element);
+  priority.yield_joint_bounds = r.boolean("yield_joint_bounds", priority.yield_joint_bounds);
   double& band = s.controller.projection.sign_band;
   band = r.number(
       "sign_band", band, [](double x) { return x >= 0 && x <= 1; }, "a cosine in [0, 1]");

@@ -242,7 +242,7 @@ TEST(Brake, ASelfMotionStopsAsAWholeWithinTheAccelerationLimits) {
 // The time series shows the limit mechanisms at work, tick by tick (log_rate = 1/dt): the
 // override's torque is non-zero in exactly the ticks summary.json counts as override_steps, the
 // null-space brake acts, the shares s and r stay in [0, 1], and λ is 0 under strict priority
-// and rises to 1 where safety priority yields.
+// and rises towards 1 where safety priority yields (to 0.88 here: the yield stops the box first).
 TEST(TimeSeries, ShowsTheLimitMechanismsActing) {
   Scenario crush = held("elbow_crush");
   crush.simulation.log_rate = 1.0 / crush.simulation.dt;
@@ -264,7 +264,8 @@ TEST(TimeSeries, ShowsTheLimitMechanismsActing) {
 
   const std::vector<double> safety =
       column(series(held("box_yield_brake"), "trace_yield"), "activation");
-  EXPECT_EQ(*std::max_element(safety.begin(), safety.end()), 1.0);
+  EXPECT_GT(*std::max_element(safety.begin(), safety.end()), 0.5);
+  EXPECT_LE(*std::max_element(safety.begin(), safety.end()), 1.0);
   EXPECT_GE(*std::min_element(safety.begin(), safety.end()), 0.0);
 }
 
@@ -296,15 +297,17 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 // yielding end effector back takes a joint past its acceleration bound, which leaves the joint
 // bounds no room for the yield, and the box touches (5.2 and 8.9 mm deep); with the task scaled
 // towards the bounds while the pair is activated (the default yield_task_share, 0.5) both modes
-// keep it more than 1.5 cm away within the limits. (The yield taking the bounds first, below,
-// is switched off with it: it would keep this box clear on its own. In
-// sweeps/poses_and_links_safety.yaml with yield_task_share 1, 27 and 22 runs of 200 touch and
-// 1 and 1 break a velocity limit; 18 and 15 touch with it, none breaks one.)
+// keep it more than 1.5 cm away within the limits. (The yield taking the bounds first and the
+// yield keeping the joint bounds itself, below, are switched off with it: either would keep this
+// box clear on its own. In sweeps/poses_and_links_safety.yaml, before the yield kept the joint
+// bounds itself, with yield_task_share 1, 27 and 22 runs of 200 touched and 1 and 1 broke a
+// velocity limit; 18 and 15 touched with it, none broke one.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("box_yield_room");
   ExpectYieldingClearOf(scenario, 0.015);
   scenario.controller.priority.task_share = 1.0;
   scenario.controller.priority.yield_task_floor = 1.0;
+  scenario.controller.priority.yield_joint_bounds = false;
   ExpectTouchedInBothModes(scenario);
 }
 
@@ -313,12 +316,15 @@ TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
 // of joints 3 and 5; ranked before the yield there (yield_task_floor 1), it leaves the yield
 // nothing and the box touches (3.0 and 3.4 mm deep). With the yield taking the bounds first (the
 // default, the task kept at no less than 0.15 of its torque) both modes keep it more than 5 mm
-// away (9.9 and 6.4 mm), within the limits. (sweeps/poses_and_links_safety.yaml: 31 and 28 runs
-// of 200 touch with yield_task_floor 1, 18 and 15 with it; none breaks a limit either way.)
+// away, within the limits. (The yield keeping the joint bounds itself, below, is switched off
+// with it: it would keep this box clear on its own. sweeps/poses_and_links_safety.yaml, before
+// it: 31 and 28 runs of 200 touched with yield_task_floor 1, 18 and 15 with it; none broke a
+// limit either way.)
 TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
   Scenario scenario = held("forearm_yield_first");
   ExpectYieldingClearOf(scenario, 0.005);
   scenario.controller.priority.yield_task_floor = 1.0;
+  scenario.controller.priority.yield_joint_bounds = false;
   ExpectTouchedInBothModes(scenario);
 }
 
@@ -327,11 +333,15 @@ TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
 // The yield's torque J_nᵀ f is not a null-space torque: re-projected through N_Pᵀ with the rest
 // of last tick's avoidance torque before the rate-limited blend, the carried-over yield was bent
 // into other joints and the contact threw joint 6 to 1.002 of its velocity limit (projected).
-// Carried over as it was, both modes touch (the crook is where the yield cannot hold both links)
-// but keep every limit.
+// Carried over as it was, both modes keep every limit: with the yield scaled by the limit scale
+// (yield_joint_bounds off) they touch (the crook is where that yield cannot hold both links); with
+// the yield keeping the joint bounds itself (the default) neither does.
 TEST(Priority, TheYieldCarriedOverTheRateLimitIsNotReprojected) {
-  const Scenario scenario = held("crook_carry_over");
+  Scenario scenario = held("crook_carry_over");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario))
+    EXPECT_EQ(s.limit_violation_steps, 0);
+  scenario.controller.priority.yield_joint_bounds = false;
   for (const RunSummary& s : ExpectTouchedWithinTheLimits(scenario))
     EXPECT_EQ(s.limit_violation_steps, 0);
 }
@@ -356,15 +366,36 @@ TEST(Priority, TheYieldAccelerationKeepsAFastObstacleClear) {
 // capsules. With one yield constraint per link and obstacle, the yield holds one capsule clear
 // and the other, once the nearest, is already closing fast: unprojected, the sphere touches.
 // With a constraint per element (avoidance.yield_per_element) both modes keep it clear, within
-// the limits.
+// the limits. (With the yield keeping the joint bounds itself, the default, one constraint per
+// link keeps it clear too: that is switched off here.)
 TEST(Priority, AYieldConstraintPerElementKeepsBothCapsulesOfALinkClear) {
   const Sweep sweep = load_sweep(test::source_path("scenarios/sweeps/poses_and_links_safety.yaml"));
   Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(196), 196);
   ASSERT_FALSE(scenario.controller.priority.per_element);
+  scenario.controller.priority.yield_joint_bounds = false;
   EXPECT_GT(run(scenario, AvoidanceMode::kUnprojected).contact_steps, 0);
   scenario.controller.priority.per_element = true;
   for (const RunSummary& s : ExpectClearWithinTheLimits(scenario))
     EXPECT_GT(s.min_clearance_m, 0.002);
+}
+
+// poses_and_links_safety's variant 148: a sphere at 21 cm/s across the upper arm (link 3), which
+// stands almost upright. Joint 1 moves the link point only 3 cm from its axis and soon runs at
+// its velocity bound; scaled as a whole by the limit scale (yield_joint_bounds off), the yield
+// then lost joint 2's share with it and the sphere went 15 mm deep in both modes. Keeping the
+// joint bounds itself (the default), the yield holds joint 1 at its bound through its own motor
+// and moves the link with joint 2: both modes keep the sphere clear, within the limits.
+TEST(Priority, TheYieldKeepsTheJointBoundsItself) {
+  const Sweep sweep = load_sweep(test::source_path("scenarios/sweeps/poses_and_links_safety.yaml"));
+  Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(148), 148);
+  ASSERT_TRUE(scenario.controller.priority.yield_joint_bounds);
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
+    EXPECT_GT(s.task_yield_time_s, 0.0);
+    EXPECT_LE(*s.max_torque_rate_ratio, 1.0);
+  }
+  scenario.controller.priority.yield_joint_bounds = false;
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
+    EXPECT_LT(run(scenario, mode).min_clearance_m, -0.005) << core::mode_name(mode);
 }
 
 // A payload the controller does not know, and a controller whose masses are off: with the

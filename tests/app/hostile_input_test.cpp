@@ -215,6 +215,9 @@ TEST_F(HostileInput, GeneratedHostileScenariosFailCleanly) {
   cases.push_back({"yield_task_floor.yaml",
                    "avoidance: {priority: safety, yield_task_floor: 1.5}\n",
                    "avoidance.yield_task_floor: expected a share in [0, 1]"});
+  cases.push_back({"yield_joint_bounds.yaml",
+                   "avoidance: {priority: safety, yield_joint_bounds: 2}\n",
+                   "avoidance.yield_joint_bounds: expected true or false"});
   cases.push_back({"directory.yaml", "", ""});
   for (const Case& c : cases) {
     fs::path path = write(c.name, c.content);

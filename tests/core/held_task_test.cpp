@@ -611,5 +611,72 @@ TEST_F(HeldTask, SafetyActivationStartsEarlierForAClosingObstacle) {
   EXPECT_GT(closing.activation, 0.05);
 }
 
+// Safety priority with the Panda's joint bounds, at 300 random states with joint speeds up to
+// 0.95 of the velocity limits (so that velocity and position bounds bind; the states no bounds
+// can brake in time skipped): the yield keeping the joint bounds itself (yield_joint_bounds, the
+// default) leaves every joint's acceleration under the command within its bounds (or where the
+// drift cancellation alone has it), with no limit scale (s = 1): exactly in 195 of the 226,
+// elsewhere within 1 rad/s² (the 64 Gauss–Seidel sweeps of the joint rows converge slowly on the
+// coupling of nearly parallel joints 1 and 3; solved exactly, by active set, the bounds held
+// here but the closed loop broke more limits: a stiff hold of each velocity bound one 10 ms
+// horizon ahead that the torque rate cannot follow). With the option off the limit
+// scale cuts the yield, scaled as a whole, in most of these states, and in most of those the
+// bounded yield accelerates the link away harder.
+TEST_F(HeldTask, SafetyYieldKeepsTheJointBoundsItself) {
+  options.priority.priority = Priority::kSafety;
+  use_panda_limits();
+  options.limits.override_fraction = 0.0;  // the yield's own bounds, not the override's
+  int feasible = 0, within = 0, cut = 0, larger = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::VectorXd q = random_configuration_inside(0.2);
+    const Eigen::VectorXd v = random_velocity(0.95);
+    LinkProximity pair = random_pair(q);
+    pair.distance = 0.012;
+    ControllerOptions bounded = options, scaled = options;
+    scaled.priority.yield_joint_bounds = false;
+    ControllerData with(model), without(model);
+    hold_current_pose(model, ee, with, q);
+    hold_current_pose(model, ee, without, q);
+    compute_control(model, ee, bounded, with, q, v, {pair});
+    compute_control(model, ee, scaled, without, q, v, {pair});
+    ASSERT_EQ(with.active.size(), 1u);
+    ASSERT_EQ(with.limit_scale, 1.0);
+    // A state the bounds cannot brake in time (a joint faster than it can stop before its
+    // position limit: one no bounded run reaches) has no acceleration within them.
+    if (((with.accel_bound_hi - with.accel_bound_lo).array() < 0.0).any()) continue;
+    ++feasible;
+    Data d(model);
+    forward_kinematics(model, d, q);
+    const Eigen::MatrixXd a = compute_mass_matrix(model, d);
+    const Eigen::VectorXd h_plus_g = compute_nonlinear_effects(model, d, v);
+    const Eigen::VectorXd accel = a.llt().solve(with.tau - h_plus_g);
+    const Eigen::VectorXd drift = a.llt().solve(with.tau_task_bias);
+    double over = 0.0;  // rad/s², the farthest a joint's acceleration is outside its bounds
+    for (int i = 0; i < 7; ++i) {
+      over = std::max({over, std::min(with.accel_bound_lo[i], drift[i]) - accel[i],
+                       accel[i] - std::max(with.accel_bound_hi[i], drift[i])});
+    }
+    worst = std::max(worst, over);
+    if (over < 1e-6) ++within;
+    if (without.limit_scale < 0.9) {
+      ++cut;
+      Eigen::MatrixXd j(3, 7);
+      world_point_jacobian(model, d, pair.link, pair.p_link, j);
+      const Eigen::VectorXd accel_scaled = a.llt().solve(without.tau - h_plus_g);
+      bias_accelerations(model, d, v);
+      const Eigen::Vector3d bias = world_point_bias_acceleration(model, d, pair.link, pair.p_link);
+      const double normal_with = pair.normal.dot(j * accel + bias);
+      const double normal_without = pair.normal.dot(j * accel_scaled + bias);
+      if (normal_with > normal_without + 1e-3) ++larger;
+    }
+  }
+  EXPECT_GT(feasible, 200);             // 226
+  EXPECT_GT(within, feasible * 4 / 5);  // 195
+  EXPECT_LT(worst, 1.0);                // 0.67 rad/s², against limits of 7.5-20 rad/s²
+  EXPECT_GT(cut, 100);                  // 207
+  EXPECT_GT(larger, cut / 2);  // 138: elsewhere the joint rows hold back the task and damping too
+}
+
 }  // namespace
 }  // namespace nsq::core

@@ -4,8 +4,9 @@
 # binds, and the sphere reaches the arm. Where last tick's yield torque (J_nᵀ f, not a null-space
 # torque) was re-projected through N_Pᵀ before the rate-limited blend, the projected run's
 # carried-over yield was bent into other joints and the contact threw joint 6 to 1.002 of its
-# velocity limit; carried over as it was, the run touches within the limits (0.997). Used by
-# tests/app/held_task_run_test.cpp.
+# velocity limit; carried over as it was, the run touches within the limits (0.997) with the yield
+# scaled by the limit scale (avoidance.yield_joint_bounds: false), and stays clear with the yield
+# keeping the joint bounds itself (the default). Used by tests/app/held_task_run_test.cpp.
 name: crook_carry_over
 robot:
   urdf: ../../../../assets/panda/panda.urdf
