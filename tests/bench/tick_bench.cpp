@@ -96,6 +96,34 @@ void BM_ControllerTick(benchmark::State& state) {
 }
 BENCHMARK(BM_ControllerTick)->Arg(3);
 
+// The same tick under safety priority with every pair 12 mm away (fully activated: the yield
+// solved for all of them), the yield keeping the joint bounds itself (1, the default) or scaled
+// by the limit scale (0): what a tick costs while the arm yields.
+void BM_ControllerTickYielding(benchmark::State& state) {
+  const app::Scenario scenario = bench::first_obstacles(3);
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  loop.tick();
+  std::vector<core::LinkProximity> proximities = loop.proximities();
+  for (core::LinkProximity& p : proximities)
+    p.distance = 0.012;
+  core::ControllerOptions options = scenario.controller;
+  options.mode = core::AvoidanceMode::kProjected;
+  options.priority.priority = core::Priority::kSafety;
+  options.priority.yield_joint_bounds = state.range(0) != 0;
+  const core::Model& model = scenario.model;
+  const int ee = model.link_index(scenario.robot.ee);
+  core::ControllerData data(model);
+  core::hold_current_pose(model, ee, data, scenario.robot.q0);
+  for (auto _ : state) {
+    core::compute_control(model, ee, options, data, scenario.robot.q0, scenario.robot.v0,
+                          proximities, scenario.simulation.dt);
+    benchmark::DoNotOptimize(data.tau.data());
+  }
+  state.counters["active_pairs"] = static_cast<double>(data.active.size());
+  state.counters["activation"] = data.activation;
+}
+BENCHMARK(BM_ControllerTickYielding)->Name("BM_ControllerTick/Yielding")->Arg(0)->Arg(1);
+
 // One whole tick as a run executes it (app::ClosedLoop::tick: obstacles moving, state read,
 // kinematics, scene query cut off at ρ_0, controller, Bullet step), projected mode.
 void BM_ClosedLoopTick(benchmark::State& state) {
