@@ -383,8 +383,9 @@ TEST(Priority, AYieldConstraintPerElementKeepsBothCapsulesOfALinkClear) {
 // stands almost upright. Joint 1 moves the link point only 3 cm from its axis and soon runs at
 // its velocity bound; scaled as a whole by the limit scale (yield_joint_bounds off), the yield
 // then lost joint 2's share with it and the sphere went 15 mm deep in both modes. Keeping the
-// joint bounds itself (the default), the yield holds joint 1 at its bound through its own motor
-// and moves the link with joint 2: both modes keep the sphere clear, within the limits.
+// joint bounds itself (the default), the yield holds joint 1 near its bound through its own motor
+// and moves the link with joint 2 (at up to 1.7 rad/s, against 0.3 before): both modes keep the
+// sphere clear, within the limits.
 TEST(Priority, TheYieldKeepsTheJointBoundsItself) {
   const Sweep sweep = load_sweep(test::source_path("scenarios/sweeps/poses_and_links_safety.yaml"));
   Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(148), 148);
