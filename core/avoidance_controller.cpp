@@ -166,7 +166,7 @@ ControllerData::ControllerData(const Model& model)
   j_critical = Eigen::RowVectorXd::Zero(n);
   for (Eigen::VectorXd* v :
        {&tau_task, &tau_task_bias, &tau_damping, &tau_direct, &tau_base, &tau_step, &tau_brake,
-        &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi, &tau_others})
+        &accel_base, &accel_step, &accel_bound_lo, &accel_bound_hi, &tau_field, &tau_others})
     *v = Eigen::VectorXd::Zero(n);
   active.reserve(8 * model.links.size());
   active_previous.reserve(active.capacity());
@@ -883,16 +883,20 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   if (options.posture.enabled()) {
     data.tau_posture = posture_torque(options.posture, data.projector, d.q, v);
   }
+  // The field's (and the tracking task's) torque as the mode applies it: past the projector, or
+  // as it is in full mode.
+  if (options.mode == AvoidanceMode::kFull) {
+    data.tau_field = data.tau_secondary;
+  } else {
+    data.tau_field.noalias() = data.projector.transpose * data.tau_secondary;
+  }
   bool yield_kept_bounds = false;
   if (critical >= 0) {
-    // What the yield's joint rows see of the rest of the command besides the task.
-    if (options.mode == AvoidanceMode::kFull) {
-      data.tau_others = data.tau_secondary;
-    } else {
-      data.tau_others.noalias() = data.projector.transpose * data.tau_secondary;
+    if (options.priority.yield_joint_bounds) {
+      // What the yield's joint rows see of the rest of the command besides the task.
+      data.tau_others = data.tau_field + data.tau_damping;
+      if (options.posture.enabled()) data.tau_others += data.tau_posture;
     }
-    data.tau_others += data.tau_damping;
-    if (options.posture.enabled()) data.tau_others += data.tau_posture;
     yield_task(data, h_plus_g);
     if (options.priority.task_share < 1.0) {
       scale_task_to_bounds(model, data, h_plus_g, data.activation, options.priority.task_share);
@@ -914,12 +918,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
   // The avoidance torque this tick wants, scaled by the share s the joint bounds allow; the
   // torque then moves from the last tick's avoidance torque (re-projected) towards it by the
   // share r the torque limits and rate allow.
-  if (options.mode == AvoidanceMode::kFull) {
-    data.tau_step = data.tau_secondary + data.tau_direct;
-  } else {
-    data.tau_step.noalias() = data.projector.transpose * data.tau_secondary;
-    data.tau_step += data.tau_direct;
-  }
+  data.tau_step = data.tau_field + data.tau_direct;
   // The posture task (eq. 5), already in the range of N_Pᵀ, is limited with the avoidance.
   if (options.posture.enabled()) data.tau_step += data.tau_posture;
   data.tau_base = data.tau_task + data.tau_damping;

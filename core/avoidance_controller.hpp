@@ -305,6 +305,7 @@ struct ControllerData {
   Eigen::VectorXd accel_bound_lo, accel_bound_hi;  ///< the joint acceleration bounds, rad/s²
   Eigen::MatrixXd weighted_jt;  ///< L⁻¹ J_Pᵀ with A = L Lᵀ, so that Λ_P⁻¹ = (L⁻¹J_Pᵀ)ᵀ(L⁻¹J_Pᵀ)
   Eigen::VectorXd tau_null, tau_secondary, v_task;
+  Eigen::VectorXd tau_field;   ///< the field's (and tracking's) torque as the mode applies it
   Eigen::VectorXd tau_others;  ///< damping, field and posture torque the yield's joint rows see
   Eigen::LLT<Eigen::MatrixXd> llt;
 };
