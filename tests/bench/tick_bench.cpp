@@ -73,16 +73,11 @@ void BM_BulletStepTouching(benchmark::State& state) {
 }
 BENCHMARK(BM_BulletStepTouching)->Arg(0)->Arg(1);
 
-// Everything the controller does in a tick with the setting's link–obstacle pairs within ρ_0
-// (kinematics, dynamics, J̇_P q̇, projector, NSQ per active pair, field, the joint-limit and
-// torque-rate scales, torques), at q0.
-void BM_ControllerTick(benchmark::State& state) {
-  const app::Scenario scenario = bench::first_obstacles(static_cast<int>(state.range(0)));
-  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
-  loop.tick();  // the scene query at q0 gives the pairs
-  const std::vector<core::LinkProximity> proximities = loop.proximities();
-  core::ControllerOptions options = scenario.controller;
-  options.mode = core::AvoidanceMode::kProjected;
+// The controller's tick at q0 with `proximities`, timed: the pose held and every tick from the
+// last one's torque, as a run ticks. Returns the last tick's state for the counters.
+core::ControllerData time_controller_ticks(benchmark::State& state, const app::Scenario& scenario,
+                                           const core::ControllerOptions& options,
+                                           const std::vector<core::LinkProximity>& proximities) {
   const core::Model& model = scenario.model;
   const int ee = model.link_index(scenario.robot.ee);
   core::ControllerData data(model);
@@ -92,6 +87,20 @@ void BM_ControllerTick(benchmark::State& state) {
                           proximities, scenario.simulation.dt);
     benchmark::DoNotOptimize(data.tau.data());
   }
+  return data;
+}
+
+// Everything the controller does in a tick with the setting's link–obstacle pairs within ρ_0
+// (kinematics, dynamics, J̇_P q̇, projector, NSQ per active pair, field, the joint-limit and
+// torque-rate scales, torques), at q0.
+void BM_ControllerTick(benchmark::State& state) {
+  const app::Scenario scenario = bench::first_obstacles(static_cast<int>(state.range(0)));
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  loop.tick();  // the scene query at q0 gives the pairs
+  core::ControllerOptions options = scenario.controller;
+  options.mode = core::AvoidanceMode::kProjected;
+  const core::ControllerData data =
+      time_controller_ticks(state, scenario, options, loop.proximities());
   state.counters["active_pairs"] = static_cast<double>(data.active.size());
 }
 BENCHMARK(BM_ControllerTick)->Arg(3);
@@ -110,15 +119,7 @@ void BM_ControllerTickYielding(benchmark::State& state) {
   options.mode = core::AvoidanceMode::kProjected;
   options.priority.priority = core::Priority::kSafety;
   options.priority.yield_joint_bounds = state.range(0) != 0;
-  const core::Model& model = scenario.model;
-  const int ee = model.link_index(scenario.robot.ee);
-  core::ControllerData data(model);
-  core::hold_current_pose(model, ee, data, scenario.robot.q0);
-  for (auto _ : state) {
-    core::compute_control(model, ee, options, data, scenario.robot.q0, scenario.robot.v0,
-                          proximities, scenario.simulation.dt);
-    benchmark::DoNotOptimize(data.tau.data());
-  }
+  const core::ControllerData data = time_controller_ticks(state, scenario, options, proximities);
   state.counters["active_pairs"] = static_cast<double>(data.active.size());
   state.counters["activation"] = data.activation;
 }
