@@ -591,18 +591,119 @@ void narrow_no_worse(double base, double step, double lo, double hi, double& s_l
   narrow(base, step, std::min(lo, base), std::max(hi, base), s_lo, s_hi);
 }
 
+// The override's torque from every motor: Δτ minimising
+//   ½ Σ_j dist(q̈_j + (A⁻¹Δτ)_j, [lo_j, hi_j])² + ½ ε Δτᵀ A⁻¹ Δτ
+// within each joint's torque limit and the torque rate from the last tick's torque (as the final
+// clamp keeps them), [lo_j, hi_j] the override's acceleration bounds of every joint, capped at ±
+// its acceleration limit. A braked joint driven by its neighbours' torques through the
+// inertia coupling (joint 1 of an arm whose wrist spins at its velocity bound, its own torque
+// near 0) is then braked by the motors that drive it, each within its rate, instead of by its own
+// motor alone, whose 1 N·m per millisecond could not catch up (poses_and_links_holdout_safety,
+// seed 777, variant 133: joint 1 to 1.003 of its velocity limit). Every joint's band is kept as
+// well, so braking one joint does not push another past its limits. A box-constrained
+// piecewise-quadratic problem of n variables, solved by projected Newton (Bertsekas, "Projected
+// Newton methods for optimization problems with simple constraints", SIAM J. Control Optim.
+// 20(2), 1982) with an Armijo search along the projection arc. ε is a small regulariser (the
+// kinetic energy of the torque), which picks among torques that meet every band the least.
+void override_with_every_motor(const Model& model, const ControllerOptions& options,
+                               ControllerData& data, const JointVector& lo, const JointVector& hi,
+                               double dt) {
+  constexpr double kEnergyWeight = 1e-9;  // ε: small beside a band's excess of 1 rad/s²
+  constexpr int kMaxIterations = 100;
+  const int n = model.nq();
+  JointMatrix inverse(n, n);  // A⁻¹
+  for (int c = 0; c < n; ++c) {
+    data.tau_step.setZero();
+    data.tau_step[c] = 1.0;
+    data.llt.solveInPlace(data.tau_step);
+    inverse.col(c) = data.tau_step;
+  }
+  // Δτ's box: what the final clamp leaves of τ + Δτ (the torque limit, and the rate from the
+  // last tick's torque, as clamp_torque applies them), so that the torque predicted is the one
+  // commanded; where τ is already outside, Δτ brings it in as the clamp would.
+  JointVector box_lo(n), box_hi(n);
+  const double rate = options.limits.torque_rate * dt;
+  for (int i = 0; i < n; ++i) {
+    const double limit = options.torque_limits[i];
+    double below = -limit, above = limit;
+    if (rate > 0.0) {
+      const double last = std::clamp(data.tau_previous[i], -limit, limit);
+      below = std::max(below, last - rate);
+      above = std::min(above, last + rate);
+    }
+    box_lo[i] = below - data.tau[i];
+    box_hi[i] = above - data.tau[i];
+  }
+  const auto cost = [&](const JointVector& torque, JointVector* gradient, JointMatrix* hessian) {
+    const JointVector accel = inverse * torque;
+    double f = 0.5 * kEnergyWeight * torque.dot(accel);
+    if (gradient != nullptr) *gradient = kEnergyWeight * accel;
+    if (hessian != nullptr) *hessian = kEnergyWeight * inverse;
+    for (int j = 0; j < n; ++j) {
+      const double a = data.accel_step[j] + accel[j];
+      const double excess = a > hi[j] ? a - hi[j] : (a < lo[j] ? a - lo[j] : 0.0);
+      if (excess == 0.0) continue;
+      f += 0.5 * excess * excess;
+      if (gradient != nullptr) *gradient += excess * inverse.col(j);
+      if (hessian != nullptr) hessian->noalias() += inverse.col(j) * inverse.col(j).transpose();
+    }
+    return f;
+  };
+  JointVector torque = JointVector::Zero(n).cwiseMax(box_lo).cwiseMin(box_hi);
+  JointVector gradient(n), rhs(n), trial(n);
+  JointMatrix hessian(n, n);
+  // One projected step from `torque` along `step`, halved until the cost falls by the Armijo
+  // share of what the gradient predicts for the projected move; false where none does.
+  const auto search = [&](const JointVector& step, double f) {
+    for (double t = 1.0; t > 1e-12; t *= 0.5) {
+      trial = (torque + t * step).cwiseMax(box_lo).cwiseMin(box_hi);
+      const double predicted = gradient.dot(trial - torque);
+      if (predicted < 0.0 && cost(trial, nullptr, nullptr) <= f + 1e-4 * predicted) return true;
+    }
+    return false;
+  };
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    const double f = cost(torque, &gradient, &hessian);
+    // Newton on the joints not held at their box by the gradient, within ε of a bound
+    // (Bertsekas' ε-active set: ε the size of a projected gradient step, so that a joint about
+    // to reach its bound is held and the step stays a descent direction).
+    const double epsilon =
+        std::min(1e-3, ((torque - gradient).cwiseMax(box_lo).cwiseMin(box_hi) - torque).norm());
+    const double curvature = hessian.diagonal().maxCoeff();
+    for (int j = 0; j < n; ++j) {
+      const bool held = (torque[j] <= box_lo[j] + epsilon && gradient[j] > 0.0) ||
+                        (torque[j] >= box_hi[j] - epsilon && gradient[j] < 0.0);
+      if (!held) continue;
+      hessian.row(j).setZero();
+      hessian.col(j).setZero();
+      hessian(j, j) = curvature;  // a held joint steps along its gradient, onto its bound
+    }
+    rhs = -gradient;
+    const JointVector step = hessian.ldlt().solve(rhs);
+    // Where the Newton step does not descend, the projected gradient's does (scaled by the
+    // inverse of the largest curvature, a step of the right size).
+    if (!search(step, f) && !search(-gradient / curvature, f)) break;
+    const double change = (trial - torque).cwiseAbs().maxCoeff();
+    torque = trial;
+    if (change < 1e-10) break;
+  }
+  data.tau_override = torque;
+  data.tau += data.tau_override;
+}
+
 // The joint limits over the task, the last resort (the hard constraints of Flacco et al. 2015
 // rank above every task): where the plant's acceleration under τ, predicted with τ̂_ext, would
 // take a joint past `override_fraction` of its velocity limit one horizon ahead (or within half
 // the position margin of its limit faster than it can brake, or leaves it there where a push
 // got it), that joint's acceleration is set to the bound (at most the acceleration limit of
-// deceleration), which moves the end effector. The torque is the braked joints' own:
-// Δτ_K = [(A⁻¹)_KK]⁻¹ Δq̈_K with every other joint's torque unchanged, scaled as a whole to the
-// torque limits and rate of those motors. (As A Δq̈ it would ask every motor for a share at
-// once, and where the torque-rate clamp cut some shares and not others, the rest accelerated
-// the braked joint the wrong way: held/elbow_crush.yaml.) The null-space bounds keep every
-// joint below velocity_fraction unless a push or a model error overwhelms them, so this acts
-// only then. Fills data.tau_override.
+// deceleration), which moves the end effector. With JointLimitOptions::override_all_motors (the
+// default) the torque is every motor's, override_with_every_motor below. Otherwise it is the
+// braked joints' own: Δτ_K = [(A⁻¹)_KK]⁻¹ Δq̈_K with every other joint's torque unchanged, scaled
+// as a whole to the torque limits and rate of those motors. (As A Δq̈ it would ask every motor
+// for a share at once, and where the torque-rate clamp cut some shares and not others, the rest
+// accelerated the braked joint the wrong way: held/elbow_crush.yaml.) The null-space bounds keep
+// every joint below velocity_fraction unless a push or a model error overwhelms them, so this
+// acts only then. Fills data.tau_override.
 void override_task(const Model& model, const ControllerOptions& options, ControllerData& data,
                    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& h_plus_g,
                    double dt) {
@@ -610,8 +711,9 @@ void override_task(const Model& model, const ControllerOptions& options, Control
   data.tau_override.setZero();
   if (!(limits.override_fraction > 0.0)) return;
   data.accel_step = data.tau - h_plus_g + data.tau_external;
-  data.llt.solveInPlace(data.accel_step);  // the plant's acceleration, as predicted
-  data.accel_base.setZero();               // Δq̈
+  data.llt.solveInPlace(data.accel_step);                // the plant's acceleration, as predicted
+  data.accel_base.setZero();                             // Δq̈
+  JointVector band_lo(model.nq()), band_hi(model.nq());  // every joint's bounds, for all motors
   bool any = false;
   for (int i = 0; i < model.nq(); ++i) {
     double v_lo, v_hi;
@@ -622,6 +724,8 @@ void override_task(const Model& model, const ControllerOptions& options, Control
                                     : std::numeric_limits<double>::infinity();
     const double hi = std::max((v_hi - v[i]) / limits.horizon, -deceleration);
     const double lo = std::min((v_lo - v[i]) / limits.horizon, deceleration);
+    band_lo[i] = std::max(lo, -deceleration);
+    band_hi[i] = std::min(hi, deceleration);
     const double accel = data.accel_step[i];
     if (accel > hi) {
       data.accel_base[i] = hi - accel;
@@ -632,6 +736,10 @@ void override_task(const Model& model, const ControllerOptions& options, Control
     }
   }
   if (!any) return;
+  if (limits.override_all_motors) {
+    override_with_every_motor(model, options, data, band_lo, band_hi, dt);
+    return;
+  }
   std::array<int, kMaxDof> braked{};
   int k = 0;
   for (int i = 0; i < model.nq(); ++i) {

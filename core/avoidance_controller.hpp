@@ -129,6 +129,11 @@ struct JointLimitOptions {
   /// Above velocity_fraction, so that it acts only where a push or a model error overwhelms the
   /// null-space bounds.
   double override_fraction = 0.97;
+  /// The override's torque is every motor's, the one within each joint's torque limit and rate
+  /// that brings every joint's predicted acceleration nearest its bounds (the braked joints' and
+  /// every other's, each at most at its acceleration limit); false: the braked joints' own
+  /// motors alone, [(A⁻¹)_KK]⁻¹ Δq̈_K scaled to their torque limits and rate.
+  bool override_all_motors = true;
   /// Strict priority, while the task recovers from a push (its error beyond max_position_error
   /// or max_orientation_error): its torque beyond h + g is scaled down as far as the joint
   /// acceleration bounds need, to no less than this share; 1: never scaled. (Under safety

@@ -109,6 +109,9 @@ core::JointLimitOptions read_controller_limits(MapReader& controller, const Plan
   limits.override_fraction = number_or_off(r, "override", limits.override_fraction, 0.0, 1.0,
                                            "a fraction of the velocity limit in (0, 1]")
                                  .value_or(0.0);
+  limits.override_all_motors =
+      r.choice("override_motors", limits.override_all_motors ? "all" : "own", {"all", "own"}) ==
+      "all";
   limits.recovery_share = r.number(
       "recovery_share", limits.recovery_share, [](double x) { return x >= 0 && x <= 1; },
       "a share in [0, 1] (1: the recovering task is never scaled)");

@@ -272,12 +272,20 @@ TEST(TimeSeries, ShowsTheLimitMechanismsActing) {
 // A sphere driving 5-6 cm into links 1 and 2 (which no self-motion moves away) pushes the end
 // effector 6-7 cm off; when it lets go, the task's return would whip joint 3 past its velocity
 // limit. Scaled to the joint bounds while it recovers (recovery_share 0.5) it stays within them.
+// Unscaled, the override is left to catch it: braking with every motor (the default) it keeps the
+// limit, but overrides the task for 238 ticks instead of 76 (unprojected); with the braked
+// joint's own motor alone joint 3 runs past its velocity limit.
 TEST(Recovery, TheTaskReturnsFromAPushWithinTheJointBounds) {
   Scenario scenario = held("base_push");
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kStrict);
-  for (const RunSummary& s : ExpectTouchedWithinTheLimits(scenario))
+  const std::vector<RunSummary> scaled = ExpectTouchedWithinTheLimits(scenario);
+  for (const RunSummary& s : scaled)
     EXPECT_GT(s.ee_pos_drift_max_m, 0.05);
   scenario.controller.limits.recovery_share = 1.0;
+  const RunSummary unscaled = run(scenario, AvoidanceMode::kUnprojected);
+  EXPECT_FALSE(unscaled.reflex.has_value());
+  EXPECT_GT(unscaled.override_steps, 2 * scaled[0].override_steps);
+  scenario.controller.limits.override_all_motors = false;
   ExpectVelocityReflex(run(scenario, AvoidanceMode::kUnprojected));
 }
 
@@ -397,6 +405,33 @@ TEST(Priority, TheYieldKeepsTheJointBoundsItself) {
   scenario.controller.priority.yield_joint_bounds = false;
   for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected})
     EXPECT_LT(run(scenario, mode).min_clearance_m, -0.005) << core::mode_name(mode);
+}
+
+// poses_and_links_holdout_safety drawn with seed 777 (`nsq sweep --seed 777`), variant 133: the
+// yield spins the wrist at joint 6's velocity bound and joint 1, driven by its neighbours' torques
+// through the inertia coupling (its own torque near 0), accelerates at 7-11 rad/s^2 against an
+// acceleration bound of +7 to +27 (it must brake). Braked by its own motor alone
+// (override_motors: own), whose torque moves at most 1 N*m per millisecond, joint 1 passed its
+// velocity limit without any contact (1.003 of it, a reflex in both modes); braked by every motor
+// within its rate (the default), the arm stays within its limits and clear of the sphere.
+TEST(Override, EveryMotorBrakesAJointItsNeighboursDrive) {
+  Sweep sweep =
+      load_sweep(test::source_path("scenarios/sweeps/poses_and_links_holdout_safety.yaml"));
+  sweep.seed = 777;
+  Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(133), 133);
+  ASSERT_TRUE(scenario.controller.limits.override_all_motors);
+  for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
+    EXPECT_GT(s.override_steps, 0);
+    EXPECT_LE(*s.max_torque_rate_ratio, 1.0);
+  }
+  scenario.controller.limits.override_all_motors = false;
+  for (AvoidanceMode mode : {AvoidanceMode::kUnprojected, AvoidanceMode::kProjected}) {
+    const RunSummary s = run(scenario, mode);
+    EXPECT_EQ(s.contact_steps, 0) << core::mode_name(mode);
+    ASSERT_TRUE(s.reflex.has_value()) << core::mode_name(mode);
+    EXPECT_EQ(s.reflex->limit, "velocity") << core::mode_name(mode);
+    EXPECT_EQ(s.reflex->joint, "panda_joint1") << core::mode_name(mode);
+  }
 }
 
 // A payload the controller does not know, and a controller whose masses are off: with the

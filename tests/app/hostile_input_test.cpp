@@ -218,6 +218,8 @@ TEST_F(HostileInput, GeneratedHostileScenariosFailCleanly) {
   cases.push_back({"yield_joint_bounds.yaml",
                    "avoidance: {priority: safety, yield_joint_bounds: 2}\n",
                    "avoidance.yield_joint_bounds: expected true or false"});
+  cases.push_back({"override_motors.yaml", "controller: {limits: {override_motors: both}}\n",
+                   "controller.limits.override_motors: expected one of all, own, got 'both'"});
   cases.push_back({"directory.yaml", "", ""});
   for (const Case& c : cases) {
     fs::path path = write(c.name, c.content);

@@ -59,6 +59,32 @@ class HeldTask : public ::testing::Test {
       v[i] = fraction * unit(rng) * model.joints[i].velocity_limit;
     return v;
   }
+  // The override alone: the Panda's limits, the null-space bounds at the limits, no damping of
+  // the joint speeds (the task's or the null space's) that would brake them first.
+  void use_override_alone() {
+    use_panda_limits();
+    options.limits.external_torque_filter = 0.0;
+    options.limits.velocity_fraction = 1.0;
+    options.kd_position = options.kd_orientation = 0.0;
+    options.null_damping = options.null_inertia_damping = 0.0;
+  }
+  // A state the override must brake: a random pose, joints 1 and 6 at 0.995 of their velocity
+  // limits (opposite ways), the task held there; returns this tick's torque without the
+  // override, which is also made the last torque (so the override's is all that changes, and
+  // the rate clamp allows 0.99 N·m of it per joint).
+  Eigen::VectorXd override_state(Eigen::VectorXd& q, Eigen::VectorXd& v, double dt) {
+    q = random_configuration_inside(0.3);
+    v = random_velocity(0.3);
+    v[0] = 0.995 * model.velocity_limits()[0];
+    v[5] = -0.995 * model.velocity_limits()[5];
+    hold_current_pose(model, ee, data, q);
+    ControllerOptions without = options;
+    without.limits.override_fraction = 0.0;
+    without.limits.torque_rate = 0.0;
+    compute_control(model, ee, without, data, q, v, {}, dt);
+    data.tau_previous = data.tau;
+    return data.tau;
+  }
   // The end-effector acceleration the model predicts under τ at (q, q̇):
   // J_P A⁻¹ (τ − h − g) + J̇_P q̇.
   Vector6d predicted_acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
@@ -393,37 +419,22 @@ TEST_F(HeldTask, PositionBoundPlansOnTheSlowestJointsBrakingTime) {
   EXPECT_NEAR(data.accel_bound_hi[0], 5.0, 1e-9);
 }
 
-// The override brakes through the braked joints' own motors, scaled as a whole to their torque
-// rate: at random poses with joints 1 and 6 past the override's share of their velocity limits
-// and the torque-rate clamp binding (the last torque is this tick's without the override), the
-// torque of every joint the override does not brake is unchanged and every braked joint gets the
-// same share of its Δq̈, towards its bound. As A Δq̈ clamped joint by joint, a braked joint could be
-// driven away from its bound (held/elbow_crush.yaml: joint 1 past its velocity limit).
+// With override_motors `own`, the override brakes through the braked joints' own motors, scaled
+// as a whole to their torque rate: at random poses with joints 1 and 6 past the override's share of
+// their velocity limits and the torque-rate clamp binding (the last torque is this tick's without
+// the override), the torque of every joint the override does not brake is unchanged and every
+// braked joint gets the same share of its Δq̈, towards its bound. As A Δq̈ clamped joint by joint, a
+// braked joint could be driven away from its bound (held/elbow_crush.yaml: joint 1 past its
+// velocity limit).
 TEST_F(HeldTask, OverrideBrakesThroughTheBrakedJointsOwnMotors) {
-  use_panda_limits();
-  options.limits.external_torque_filter = 0.0;
-  // The override alone: the null-space bounds at the limits, no damping of the joint speeds
-  // (the task's or the null space's) that would brake them first.
-  options.limits.velocity_fraction = 1.0;
-  options.kd_position = options.kd_orientation = 0.0;
-  options.null_damping = options.null_inertia_damping = 0.0;
+  use_override_alone();
+  options.limits.override_all_motors = false;
   const double dt = 1e-3, fraction = options.limits.override_fraction;
   const double horizon = options.limits.horizon;
   int overridden = 0, clamped = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const Eigen::VectorXd q = random_configuration_inside(0.3);
-    Eigen::VectorXd v = random_velocity(0.3);
-    v[0] = 0.995 * model.velocity_limits()[0];
-    v[5] = -0.995 * model.velocity_limits()[5];
-    hold_current_pose(model, ee, data, q);
-    // This tick's torque without the override, as the last torque: the override's is all that
-    // changes, and the rate clamp allows 0.99 N·m of it per joint.
-    ControllerOptions without = options;
-    without.limits.override_fraction = 0.0;
-    without.limits.torque_rate = 0.0;
-    compute_control(model, ee, without, data, q, v, {}, dt);
-    const Eigen::VectorXd tau_without = data.tau;
-    data.tau_previous = tau_without;
+    Eigen::VectorXd q, v;
+    const Eigen::VectorXd tau_without = override_state(q, v, dt);
     compute_control(model, ee, options, data, q, v, {}, dt);
     const Eigen::VectorXd change = data.tau - tau_without;
     Data d(model);
@@ -460,6 +471,69 @@ TEST_F(HeldTask, OverrideBrakesThroughTheBrakedJointsOwnMotors) {
   }
   EXPECT_GT(overridden, 150);
   EXPECT_GT(clamped, 50);  // the rate bound the override
+}
+
+// The override with every motor (the default), in the same states as the test above: each
+// joint's torque changes by at most the rate, and the joints' predicted accelerations end up at
+// least as near their override bounds (every joint's, capped at ± its acceleration limit) as the
+// braked joints' own motors leave them, in squared distance summed over the joints, and nearer in
+// most states; where the rate does not bind, every bound is met exactly.
+TEST_F(HeldTask, OverrideWithEveryMotorComesNearerTheBoundsThanTheBrakedJointsOwn) {
+  use_override_alone();
+  ASSERT_TRUE(options.limits.override_all_motors);
+  const double dt = 1e-3, fraction = options.limits.override_fraction;
+  const double horizon = options.limits.horizon, rate = options.limits.torque_rate * dt;
+  int overridden = 0, nearer = 0, exact = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::VectorXd q, v;
+    const Eigen::VectorXd tau_without = override_state(q, v, dt);
+    Data d(model);
+    forward_kinematics(model, d, q);
+    const Eigen::MatrixXd a = compute_mass_matrix(model, d);
+    const Eigen::VectorXd h = compute_nonlinear_effects(model, d, v);
+    const Eigen::VectorXd accel_without = a.llt().solve(tau_without - h);
+    Eigen::VectorXd lower(7), upper(7);
+    bool needed = false;
+    for (int i = 0; i < 7; ++i) {
+      double lo, hi;
+      speed_bounds(options.limits, i, q[i], fraction, 0.5 * options.limits.position_margin, lo, hi);
+      const double a_max = options.limits.acceleration[i];
+      upper[i] = std::min(std::max((hi - v[i]) / horizon, -a_max), a_max);
+      lower[i] = std::max(std::min((lo - v[i]) / horizon, a_max), -a_max);
+      needed = needed || accel_without[i] > upper[i] || accel_without[i] < lower[i];
+    }
+    if (!needed) continue;
+    ++overridden;
+    const auto missed = [&](const Eigen::VectorXd& tau) {
+      const Eigen::VectorXd accel = a.llt().solve(tau - h);
+      double sum = 0.0;
+      for (int i = 0; i < 7; ++i) {
+        const double excess = std::max({accel[i] - upper[i], lower[i] - accel[i], 0.0});
+        sum += excess * excess;
+      }
+      return sum;
+    };
+    const ControllerData before = data;  // each variant below starts from this state
+    compute_control(model, ee, options, data, q, v, {}, dt);
+    const Eigen::VectorXd every = data.tau;
+    EXPECT_LE((every - tau_without).cwiseAbs().maxCoeff(), rate + 1e-9) << "trial " << trial;
+    ControllerOptions own = options;
+    own.limits.override_all_motors = false;
+    data = before;
+    compute_control(model, ee, own, data, q, v, {}, dt);
+    const double missed_every = missed(every), missed_own = missed(data.tau);
+    EXPECT_LE(missed_every, missed_own + 1e-9) << "trial " << trial;
+    if (missed_every < 0.5 * missed_own) ++nearer;
+    // Unbounded in rate, every motor meets every bound.
+    ControllerOptions free = options;
+    free.limits.torque_rate = 0.0;
+    data = before;
+    compute_control(model, ee, free, data, q, v, {}, dt);
+    if (missed(data.tau) < 1e-6) ++exact;
+  }
+  EXPECT_GT(overridden, 150);
+  EXPECT_GT(nearer, overridden / 2);
+  EXPECT_GT(exact, overridden * 9 / 10);
 }
 
 // The commanded torque never changes by more than the rate times dt, from the torque at rest.
