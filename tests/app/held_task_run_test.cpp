@@ -413,7 +413,7 @@ TEST(Priority, TheYieldKeepsTheJointBoundsItself) {
 // acceleration bound of +7 to +27 (it must brake). Braked by its own motor alone
 // (override_motors: own), whose torque moves at most 1 N*m per millisecond, joint 1 passed its
 // velocity limit without any contact (1.003 of it, a reflex in both modes); braked by every motor
-// within its rate (the default), the arm stays within its limits and clear of the sphere.
+// within its rate (the default), the arm stays within its limits and clear of the cylinder.
 TEST(Override, EveryMotorBrakesAJointItsNeighboursDrive) {
   Sweep sweep =
       load_sweep(test::source_path("scenarios/sweeps/poses_and_links_holdout_safety.yaml"));
