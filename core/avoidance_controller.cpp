@@ -649,7 +649,9 @@ void override_with_every_motor(const Model& model, const ControllerOptions& opti
     }
     return f;
   };
-  JointVector torque = JointVector::Zero(n).cwiseMax(box_lo).cwiseMin(box_hi);
+  // From what the final clamp alone would make of τ: the override's own torque is the rest.
+  const JointVector clamped = JointVector::Zero(n).cwiseMax(box_lo).cwiseMin(box_hi);
+  JointVector torque = clamped;
   JointVector gradient(n), rhs(n), trial(n);
   JointMatrix hessian(n, n);
   // One projected step from `torque` along `step`, halved until the cost falls by the Armijo
@@ -687,8 +689,8 @@ void override_with_every_motor(const Model& model, const ControllerOptions& opti
     torque = trial;
     if (change < 1e-10) break;
   }
-  data.tau_override = torque;
-  data.tau += data.tau_override;
+  data.tau_override = torque - clamped;
+  data.tau += torque;
 }
 
 // The joint limits over the task, the last resort (the hard constraints of Flacco et al. 2015

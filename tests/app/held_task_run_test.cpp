@@ -273,7 +273,7 @@ TEST(TimeSeries, ShowsTheLimitMechanismsActing) {
 // effector 6-7 cm off; when it lets go, the task's return would whip joint 3 past its velocity
 // limit. Scaled to the joint bounds while it recovers (recovery_share 0.5) it stays within them.
 // Unscaled, the override is left to catch it: braking with every motor (the default) it keeps the
-// limit, but overrides the task for 238 ticks instead of 76 (unprojected); with the braked
+// limit, but overrides the task for 235 ticks instead of 76 (unprojected); with the braked
 // joint's own motor alone joint 3 runs past its velocity limit.
 TEST(Recovery, TheTaskReturnsFromAPushWithinTheJointBounds) {
   Scenario scenario = held("base_push");

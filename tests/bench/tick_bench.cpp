@@ -73,18 +73,21 @@ void BM_BulletStepTouching(benchmark::State& state) {
 }
 BENCHMARK(BM_BulletStepTouching)->Arg(0)->Arg(1);
 
-// The controller's tick at q0 with `proximities`, timed: the pose held and every tick from the
-// last one's torque, as a run ticks. Returns the last tick's state for the counters.
+// The controller's tick at q0 (at the joint speeds `v`, the scenario's v0 by default) with
+// `proximities`, timed: the pose held and every tick from the last one's torque, as a run ticks.
+// Returns the last tick's state for the counters.
 core::ControllerData time_controller_ticks(benchmark::State& state, const app::Scenario& scenario,
                                            const core::ControllerOptions& options,
-                                           const std::vector<core::LinkProximity>& proximities) {
+                                           const std::vector<core::LinkProximity>& proximities,
+                                           const Eigen::VectorXd* v = nullptr) {
   const core::Model& model = scenario.model;
   const int ee = model.link_index(scenario.robot.ee);
+  const Eigen::VectorXd& speeds = v != nullptr ? *v : scenario.robot.v0;
   core::ControllerData data(model);
   core::hold_current_pose(model, ee, data, scenario.robot.q0);
   for (auto _ : state) {
-    core::compute_control(model, ee, options, data, scenario.robot.q0, scenario.robot.v0,
-                          proximities, scenario.simulation.dt);
+    core::compute_control(model, ee, options, data, scenario.robot.q0, speeds, proximities,
+                          scenario.simulation.dt);
     benchmark::DoNotOptimize(data.tau.data());
   }
   return data;
@@ -124,6 +127,26 @@ void BM_ControllerTickYielding(benchmark::State& state) {
   state.counters["activation"] = data.activation;
 }
 BENCHMARK(BM_ControllerTickYielding)->Name("BM_ControllerTick/Yielding")->Arg(0)->Arg(1);
+
+// The same tick with joints 1 and 6 at 0.995 of their velocity limits (opposite ways), past the
+// override's 0.97, so that the joint-limit override acts every tick: through the braked joints'
+// own motors (0, controller.limits.override_motors: own) or every motor's (1, the default: the
+// projected-Newton least squares). What a tick costs while the override brakes.
+void BM_ControllerTickOverride(benchmark::State& state) {
+  const app::Scenario scenario = bench::first_obstacles(3);
+  app::ClosedLoop loop(scenario, core::AvoidanceMode::kProjected);
+  loop.tick();
+  core::ControllerOptions options = scenario.controller;
+  options.mode = core::AvoidanceMode::kProjected;
+  options.limits.override_all_motors = state.range(0) != 0;
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(scenario.model.nq());
+  v[0] = 0.995 * scenario.model.joints[0].velocity_limit;
+  v[5] = -0.995 * scenario.model.joints[5].velocity_limit;
+  const core::ControllerData data =
+      time_controller_ticks(state, scenario, options, loop.proximities(), &v);
+  state.counters["override_Nm"] = data.tau_override.cwiseAbs().maxCoeff();
+}
+BENCHMARK(BM_ControllerTickOverride)->Name("BM_ControllerTick/Override")->Arg(0)->Arg(1);
 
 // One whole tick as a run executes it (app::ClosedLoop::tick: obstacles moving, state read,
 // kinematics, scene query cut off at ρ_0, controller, Bullet step), projected mode.
