@@ -151,7 +151,8 @@ ControllerData::ControllerData(const Model& model)
       tau_null(model.nq()),
       tau_secondary(model.nq()),
       v_task(6),
-      llt(model.nq()) {
+      llt(model.nq()),
+      inverse_inertia(Eigen::MatrixXd::Zero(model.nq(), model.nq())) {
   const int n = model.nq();
   tau_previous = Eigen::VectorXd::Zero(n);
   tau_avoidance_previous = Eigen::VectorXd::Zero(n);
@@ -260,6 +261,7 @@ void primary_task(const Model& model, int ee, const ControllerOptions& options,
   if (options.cancel_bias) bias = link_bias_acceleration(model, d, ee, v);
   command -= bias;
   data.llt.compute(a);
+  data.inverse_inertia_ready = false;
   data.weighted_jt = data.j_p.transpose();
   for (int c = 0; c < 6; ++c)  // column by column: Eigen's blocked solve costs more at 7×6
     data.llt.matrixL().solveInPlace(data.weighted_jt.col(c));
@@ -342,6 +344,37 @@ void yield_task(ControllerData& data, const Eigen::VectorXd& h_plus_g) {
       (data.activation * normal_accel / inverse_mass) * data.j_critical.transpose();
 }
 
+// A⁻¹ of this tick (A = data.llt's), solved column by column on first use and kept until the
+// next factorisation.
+const Eigen::MatrixXd& inverse_inertia(ControllerData& data) {
+  if (!data.inverse_inertia_ready) {
+    for (int c = 0; c < data.inverse_inertia.cols(); ++c) {
+      data.tau_step.setZero();
+      data.tau_step[c] = 1.0;
+      data.llt.solveInPlace(data.tau_step);
+      data.inverse_inertia.col(c) = data.tau_step;
+    }
+    data.inverse_inertia_ready = true;
+  }
+  return data.inverse_inertia;
+}
+
+// [lo, hi]: what the final clamp (clamp_torque: the torque limit, then the rate from the last
+// tick's torque; a rate of 0 is none) can leave of a joint's torque, whatever was commanded.
+void torque_box(double limit, double previous, double rate, double& lo, double& hi) {
+  lo = -limit;
+  hi = limit;
+  if (!(rate > 0.0)) return;
+  if (previous - rate > limit) {
+    lo = hi = previous - rate;
+  } else if (previous + rate < -limit) {
+    lo = hi = previous + rate;
+  } else {
+    lo = std::max(lo, previous - rate);
+    hi = std::min(hi, previous + rate);
+  }
+}
+
 // Safety priority: each activated pair is a unilateral constraint on its link point's normal
 // acceleration, ρ̈_i ≥ ρ̈_d,i − (1 − λ_i) M with ρ̈_d = clamp(2ω(min(ω(ρ_c − ρ)/2, v_s) − ρ̇), 0,
 // a_max) (a critically damped return to the critical distance at most at the separation speed
@@ -403,6 +436,7 @@ bool yield_avoidance(const Model& model, const ControllerOptions& options, Contr
   const int pair_count = m;
   if (pair_count == 0) return false;
   if (joint_rows) {
+    const Eigen::MatrixXd& inverse = inverse_inertia(data);
     data.accel_base = data.tau_base + others;
     data.llt.solveInPlace(data.accel_base);  // everything else's joint acceleration
     data.accel_step = data.tau_external + data.tau_task_bias;
@@ -411,18 +445,14 @@ bool yield_avoidance(const Model& model, const ControllerOptions& options, Contr
     for (int j = 0; j < n; ++j, ++m) {
       rows.col(m).setZero();
       rows(j, m) = 1.0;
-      weighted.col(m) = rows.col(m);
-      data.llt.solveInPlace(weighted.col(m));
+      weighted.col(m) = inverse.col(j);
       lo[m] = std::min(data.accel_bound_lo[j], data.accel_step[j]) - data.accel_base[j];
       hi[m] = std::max(data.accel_bound_hi[j], data.accel_step[j]) - data.accel_base[j];
-      double t_lo = -options.torque_limits[j], t_hi = options.torque_limits[j];
-      if (rate > 0.0) {
-        t_lo = std::max(t_lo, data.tau_previous[j] - rate);
-        t_hi = std::min(t_hi, data.tau_previous[j] + rate);
-      }
+      double t_lo, t_hi;
+      torque_box(options.torque_limits[j], data.tau_previous[j], rate, t_lo, t_hi);
       const double rest = data.tau_task[j] + others[j];
       lo_tau[m] = t_lo - rest;
-      hi_tau[m] = std::max(t_hi, t_lo) - rest;
+      hi_tau[m] = t_hi - rest;
       force[m] = 0.0;
     }
   }
@@ -611,26 +641,14 @@ void override_with_every_motor(const Model& model, const ControllerOptions& opti
   constexpr double kEnergyWeight = 1e-9;  // ε: small beside a band's excess of 1 rad/s²
   constexpr int kMaxIterations = 100;
   const int n = model.nq();
-  JointMatrix inverse(n, n);  // A⁻¹
-  for (int c = 0; c < n; ++c) {
-    data.tau_step.setZero();
-    data.tau_step[c] = 1.0;
-    data.llt.solveInPlace(data.tau_step);
-    inverse.col(c) = data.tau_step;
-  }
-  // Δτ's box: what the final clamp leaves of τ + Δτ (the torque limit, and the rate from the
-  // last tick's torque, as clamp_torque applies them), so that the torque predicted is the one
+  const Eigen::MatrixXd& inverse = inverse_inertia(data);
+  // Δτ's box: what the final clamp leaves of τ + Δτ, so that the torque predicted is the one
   // commanded; where τ is already outside, Δτ brings it in as the clamp would.
   JointVector box_lo(n), box_hi(n);
   const double rate = options.limits.torque_rate * dt;
   for (int i = 0; i < n; ++i) {
-    const double limit = options.torque_limits[i];
-    double below = -limit, above = limit;
-    if (rate > 0.0) {
-      const double last = std::clamp(data.tau_previous[i], -limit, limit);
-      below = std::max(below, last - rate);
-      above = std::min(above, last + rate);
-    }
+    double below, above;
+    torque_box(options.torque_limits[i], data.tau_previous[i], rate, below, above);
     box_lo[i] = below - data.tau[i];
     box_hi[i] = above - data.tau[i];
   }
@@ -749,12 +767,10 @@ void override_task(const Model& model, const ControllerOptions& options, Control
   }
   JointMatrix inverse(k, k);  // (A⁻¹)_KK
   JointVector target(k);
+  const Eigen::MatrixXd& full_inverse = inverse_inertia(data);
   for (int c = 0; c < k; ++c) {
-    data.tau_step.setZero();
-    data.tau_step[braked[c]] = 1.0;
-    data.llt.solveInPlace(data.tau_step);  // column braked[c] of A⁻¹
     for (int r = 0; r < k; ++r)
-      inverse(r, c) = data.tau_step[braked[r]];
+      inverse(r, c) = full_inverse(braked[r], braked[c]);
     target[c] = data.accel_base[braked[c]];
   }
   JointVector torques = inverse.ldlt().solve(target);

@@ -313,6 +313,10 @@ struct ControllerData {
   Eigen::VectorXd tau_field;   ///< the field's (and tracking's) torque as the mode applies it
   Eigen::VectorXd tau_others;  ///< damping, field and posture torque the yield's joint rows see
   Eigen::LLT<Eigen::MatrixXd> llt;
+  /// A⁻¹ of this tick, column by column from `llt`, computed by the first that needs it
+  /// (inverse_inertia() in the .cpp): the yield's joint rows and the override.
+  Eigen::MatrixXd inverse_inertia;
+  bool inverse_inertia_ready = false;  ///< inverse_inertia is this tick's
 };
 
 /// Sets the pose the primary task holds to the end effector's pose at q.
