@@ -16,6 +16,7 @@ add_library(nsq_app
   sim/interrupt.cpp
   sim/replay_log.cpp
   sim/escape_search.cpp
+  sim/escape_supervisor.cpp
   # files/: the files users write (strict YAML, scenarios, sweeps, expectations, K_q)
   files/yaml_reader.cpp
   files/scenario.cpp

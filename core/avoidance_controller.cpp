@@ -1033,8 +1033,7 @@ void compute_control_at_kinematics(const Model& model, int ee, const ControllerO
       data.tau_direct.setZero();  // solved again against the task it now has
       yield_kept_bounds = yield_avoidance(model, options, data, v, h_plus_g, data.tau_others, dt);
     }
-  } else if (options.priority.priority == Priority::kStrict &&
-             options.limits.recovery_share < 1.0 &&
+  } else if (options.limits.recovery_share < 1.0 &&
              (data.position_error.norm() > options.max_position_error ||
               data.rotation_error > options.max_orientation_error)) {
     // The task recovering from a push (its error beyond the clamp): scaled to the bounds too.

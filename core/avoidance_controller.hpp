@@ -38,10 +38,10 @@
 // task in the joint space, through the braked joints' own motors (the only term that moves the
 // end effector, and only then). The null-space brake is scaled back so that it takes no other
 // joint past its acceleration bounds, and each joint's position bound is planned on the braking
-// time of the slowest other joint (a self-motion stops as a whole). Under strict priority, a task
-// recovering from a push (its error beyond the clamp below) is scaled down to the joint
-// acceleration bounds, to no less than limits.recovery_share, so that its return does not whip a
-// joint past its velocity limit.
+// time of the slowest other joint (a self-motion stops as a whole). A task recovering from a
+// push, or returning after a yield, with no pair activated (its error beyond the clamp below) is
+// scaled down to the joint acceleration bounds, to no less than limits.recovery_share, so that
+// its return does not whip a joint past its velocity limit.
 //
 // `safety` priority (Priority): a pair's activation λ rises smoothly (C¹) from 0 to 1 over the
 // transition width below avoidance.critical_distance, measured on the distance the link would
@@ -134,10 +134,11 @@ struct JointLimitOptions {
   /// every other's, each at most at its acceleration limit); false: the braked joints' own
   /// motors alone, [(A⁻¹)_KK]⁻¹ Δq̈_K scaled to their torque limits and rate.
   bool override_all_motors = true;
-  /// Strict priority, while the task recovers from a push (its error beyond max_position_error
-  /// or max_orientation_error): its torque beyond h + g is scaled down as far as the joint
-  /// acceleration bounds need, to no less than this share; 1: never scaled. (Under safety
-  /// priority PriorityOptions::task_share and yield_task_floor act while yielding.)
+  /// While the task recovers from a push or returns after a yield (its error beyond
+  /// max_position_error or max_orientation_error) and no pair is activated: its torque beyond
+  /// h + g is scaled down as far as the joint acceleration bounds need, to no less than this
+  /// share; 1: never scaled. (While a pair is activated, PriorityOptions::task_share and
+  /// yield_task_floor act instead.)
   double recovery_share = 0.5;
 };
 

@@ -478,6 +478,19 @@ void read_avoidance(MapReader& top, Scenario& s) {
       "a share in [0, 1] (1: the yield gets only the room the task leaves)");
   priority.per_element = r.boolean("yield_per_element", priority.per_element);
   priority.yield_joint_bounds = r.boolean("yield_joint_bounds", priority.yield_joint_bounds);
+  EscapeSpec& escape = s.avoidance.escape;
+  escape.enabled = r.boolean("escape", escape.enabled);
+  escape.horizon = r.number(
+      "escape_horizon", escape.horizon, [](double x) { return x >= 0.05 && x <= 2; },
+      "a horizon in [0.05, 2] (s)");
+  escape.check = r.number(
+      "escape_check", escape.check,
+      [&](double x) { return x >= s.simulation.dt && x <= escape.horizon; },
+      "an interval in [simulation.dt, escape_horizon] (s)");
+  escape.margin = r.number(
+      "escape_margin", escape.margin,
+      [&](double x) { return x >= 0 && x < priority.critical_distance; },
+      "a clearance in [0, critical_distance) (m)");
   double& band = s.controller.projection.sign_band;
   band = r.number(
       "sign_band", band, [](double x) { return x >= 0 && x <= 1; }, "a cosine in [0, 1]");

@@ -75,9 +75,18 @@ struct SimulationSpec {
   double contact_damping = 500.0;
 };
 
+/// Safety priority's planned escape (escape_supervisor.hpp): avoidance.escape and its keys.
+struct EscapeSpec {
+  bool enabled = true;    ///< under safety priority (strict never plans)
+  double horizon = 0.5;   ///< s: the reactive law's prediction and the planned motion
+  double check = 0.01;    ///< s between predictions while a link is near
+  double margin = 0.005;  ///< m: a prediction below this clearance calls for a plan
+};
+
 struct AvoidanceSpec {
   std::vector<AvoidanceMode> modes{AvoidanceMode::kUnprojected, AvoidanceMode::kProjected};
   std::vector<int> links;  ///< model link indices the field acts on (all moving with geometry)
+  EscapeSpec escape;
 };
 
 /// What runs of the scenario must show (`expect:`), checked by `nsq check`. Each block applies

@@ -6,6 +6,7 @@
 
 #include "collision/convex_hull.hpp"
 #include "collision/mesh_preparation.hpp"
+#include "core/dynamics.hpp"
 #include "core/kinematics.hpp"
 
 namespace nsq::app {
@@ -75,6 +76,24 @@ core::LinkProximity proximity(const collision::LinkObstacleDistance& pair, bool 
 
 }  // namespace
 
+double collect_proximities(const collision::SceneData& data, const std::vector<bool>& field_acts_on,
+                           double rho0, std::vector<core::LinkProximity>& out) {
+  out.clear();
+  double least = std::numeric_limits<double>::infinity();
+  for (int index : data.evaluated) {
+    const collision::LinkObstacleDistance& pair = data.pairs[index];
+    if (!pair.computed) continue;
+    least = std::min(least, pair.distance);
+    if (!field_acts_on[pair.link] || !(pair.distance < rho0)) continue;
+    out.push_back(proximity(pair, false));
+  }
+  for (const collision::LinkObstacleDistance& other : data.elements) {
+    if (!other.computed || !field_acts_on[other.link] || !(other.distance < rho0)) continue;
+    out.push_back(proximity(other, true));
+  }
+  return least;
+}
+
 Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t) {
   Eigen::Isometry3d pose = obstacle.pose;
   pose.translation() = obstacle.motion.position(t, obstacle.pose.translation());
@@ -126,6 +145,14 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, AvoidanceMode mode)
   control_.active_previous.reserve(control_.active.capacity());
   for (int link : scenario.avoidance.links)
     field_acts_on_[link] = true;
+  tau_before_.resize(scenario.controller_model.nq());
+  return_options_ = options_;
+  if (return_options_.limits.recovery_share < 1.0) return_options_.limits.recovery_share = 0.0;
+  if (scenario.controller.priority.priority == core::Priority::kSafety &&
+      scenario.avoidance.escape.enabled) {
+    escape_ =
+        std::make_unique<EscapeSupervisor>(scenario, options_, *scene_, query_, field_acts_on_);
+  }
   restart();
 }
 
@@ -140,7 +167,30 @@ void ClosedLoop::restart() {
   core::hold_current_pose(controller_model_, ee_, control_, scenario_.robot.q0);
   core::hold_tracking_origin(controller_model_, options_.tracking, control_, scenario_.robot.q0);
   core::reset_torque_history(controller_model_, options_, control_);
+  if (escape_) escape_->restart();
+  escaping_ = returning_ = false;
   step_ = 0;
+}
+
+void ClosedLoop::follow_escape(double t) {
+  core::Data& d = control_.dynamics;  // A of this tick's q (the tick computed it), h + g
+  const Eigen::VectorXd& h_plus_g =
+      core::compute_nonlinear_effects(controller_model_, d, v_, options_.gravity);
+  escape_->command(t, q_, v_, d.mass_matrix, h_plus_g, control_.tau);
+  const double rate = options_.limits.torque_rate * scenario_.simulation.dt;
+  for (int i = 0; i < controller_model_.nq(); ++i) {
+    const double limit = options_.torque_limits[i];
+    double& tau = control_.tau[i];
+    tau = std::isfinite(tau) ? std::clamp(tau, -limit, limit) : tau_before_[i];
+    if (rate > 0) tau = std::clamp(tau, tau_before_[i] - rate, tau_before_[i] + rate);
+  }
+  control_.activation = 1.0;  // the task let go
+  control_.tau_override.setZero();
+  control_.tau_previous = control_.tau;
+  // The reactive law takes over from the motion's torque, as its own yield's (not re-projected).
+  control_.tau_avoidance = control_.tau - control_.tau_task - control_.tau_damping;
+  control_.tau_avoidance_previous = control_.tau_avoidance;
+  control_.tau_direct_previous = control_.tau_avoidance;
 }
 
 double ClosedLoop::dt() const {
@@ -177,26 +227,27 @@ void ClosedLoop::tick(bool sample) {
   }
   collision::compute_distances(*scene_, scene_data_, link_poses_, obstacle_poses_,
                                sample ? sample_query_ : query_);
-  proximities_.clear();
-  clearance_ = std::numeric_limits<double>::infinity();
-  const double rho0 = options_.field.rho0;
-  // The evaluated pairs in pair order (link by link, obstacles in order), as the controller
-  // has always received them.
-  for (int index : scene_data_.evaluated) {
-    const collision::LinkObstacleDistance& pair = scene_data_.pairs[index];
-    if (!pair.computed) continue;
-    clearance_ = std::min(clearance_, pair.distance);
-    if (!field_acts_on_[pair.link] || !(pair.distance < rho0)) continue;
-    proximities_.push_back(proximity(pair, false));
-  }
-  for (const collision::LinkObstacleDistance& other : scene_data_.elements) {
-    if (!other.computed || !field_acts_on_[other.link] || !(other.distance < rho0)) continue;
-    proximities_.push_back(proximity(other, true));
-  }
-  // 4–5. Control (the tracking task's target moves with t).
+  clearance_ = collect_proximities(scene_data_, field_acts_on_, options_.field.rho0, proximities_);
+  // 4–5. Control (the tracking task's target moves with t), or under safety priority a planned
+  // escape where the reactive law is predicted to touch: the reactive tick runs under it (its
+  // state goes on), the escape's computed torque is commanded.
+  if (escape_) escape_->update(t, q_, v_, control_, proximities_, obstacle_poses_);
+  const bool escaped = escaping_;
+  escaping_ = escape_ && escape_->following(t);
+  if (escaping_) tau_before_ = control_.tau_previous;
+  // After an escape, until the task is back within its error clamp, its return is scaled as far
+  // as the joint acceleration bounds need (a recovery share of 0): the arm is handed back at rest
+  // up to a metre from its target, and half the task's pull there whips a joint (variant 53 of
+  // approach_directions_safety: 11x joint 3's acceleration limit).
+  if (escaped && !escaping_) returning_ = true;
+  if (returning_ && control_.position_error.norm() <= options_.max_position_error &&
+      control_.rotation_error <= options_.max_orientation_error)
+    returning_ = false;
   control_.tracking.target_offset = options_.tracking.target_offset(t);
-  core::compute_control_at_kinematics(controller_model_, ee_, options_, control_, v_, proximities_,
-                                      scenario_.simulation.dt);
+  core::compute_control_at_kinematics(controller_model_, ee_,
+                                      returning_ ? return_options_ : options_, control_, v_,
+                                      proximities_, scenario_.simulation.dt);
+  if (escaping_) follow_escape(t);
   // 6. Step.
   world_->step(control_.tau);
   ++step_;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/files/scenario.hpp"
+#include "app/sim/escape_supervisor.hpp"
 #include "app/sim/world.hpp"
 #include "collision/scene.hpp"
 #include "core/avoidance_controller.hpp"
@@ -18,6 +19,13 @@ namespace nsq::app {
 
 /// Obstacle `obstacle`'s pose at time t (s): its initial pose moved by its motion.
 Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t);
+
+/// The controller's proximities from a scene query (`data`): every computed pair, in pair order
+/// (link by link, obstacles in order), then every other element's (yield_only), on links the
+/// field acts on and within ρ_0, into `out`. Returns the least distance the query computed
+/// (+inf when none was within its cutoff).
+double collect_proximities(const collision::SceneData& data, const std::vector<bool>& field_acts_on,
+                           double rho0, std::vector<core::LinkProximity>& out);
 
 /// The distance sensor's scene of `scenario` alone (the obstacles' effective meshes, as a run's
 /// scene has them), without a Bullet world. Throws collision::MeshError for unusable meshes.
@@ -72,11 +80,17 @@ class ClosedLoop {
   const std::vector<Contact>& contacts() const;
   /// The plant.
   const World& world() const { return *world_; }
+  /// Safety priority's planned escape (avoidance.escape); nullptr where it is off.
+  const EscapeSupervisor* escape() const { return escape_.get(); }
+  /// The last tick followed a planned escape (its torque is the motion's).
+  bool escaping() const { return escaping_; }
   /// World poses at which the last tick placed every model link and every obstacle.
   const std::vector<Eigen::Isometry3d>& link_poses() const { return link_poses_; }
   const std::vector<Eigen::Isometry3d>& obstacle_poses() const { return obstacle_poses_; }
 
  private:
+  void follow_escape(double t);  // the escape's torque in place of the reactive tick's
+
   const Scenario& scenario_;
   const core::Model& model_;             // the plant's (geometry, limits)
   const core::Model& controller_model_;  // the controller's own
@@ -95,6 +109,11 @@ class ClosedLoop {
   Eigen::VectorXd q_, v_;
   double clearance_ = 0.0;
   long step_ = 0;
+  std::unique_ptr<EscapeSupervisor> escape_;
+  bool escaping_ = false;
+  bool returning_ = false;                  // the task returning after an escape
+  core::ControllerOptions return_options_;  // options_ with no recovery floor, for that return
+  Eigen::VectorXd tau_before_;  // the torque before this tick (the escape's rate reference)
 };
 
 }  // namespace nsq::app

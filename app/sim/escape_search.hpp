@@ -24,9 +24,13 @@
 // search is local and sampled, and the still arm's own start time is assumed).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "app/files/scenario.hpp"
+#include "collision/scene.hpp"
 
 namespace nsq::app {
 
@@ -50,7 +54,18 @@ struct EscapeOptions {
   /// 0.9: controller.limits.velocity_fraction, acceleration_fraction); ratios are reported
   /// against the full limits.
   double limit_fraction = 1.0;
+  /// Also keep the best motion at every step in EscapeResult::reference (what a controller
+  /// follows: plan_escape from the arm's state).
+  bool keep_reference = false;
+  /// After the window, each motion brakes every joint to rest (within the share of the
+  /// acceleration limits, the acceleration moving at a bounded rate; at most 0.6 s), its
+  /// clearance checked on the way: a motion a controller can hand back at rest. end_time is then
+  /// where the best motion comes to rest.
+  bool stop_at_end = false;
 };
+
+/// s: the longest an EscapeOptions::stop_at_end motion brakes after its window.
+inline constexpr double kEscapeLongestStop = 0.6;
 
 /// Per metre of end-effector excursion, what a hold_margin search gives up in clearance.
 inline constexpr double kHoldWeight = 0.05;
@@ -73,12 +88,44 @@ struct EscapeResult {
   /// The best motion every 10 ms (5 steps): rows of t (s), q (rad), q̇ (rad/s), clearance (m);
   /// empty when the arm never approaches.
   Eigen::MatrixXd trajectory;
+  /// With EscapeOptions::keep_reference: the best motion at every step, rows of t (s), q (rad),
+  /// q̇ (rad/s), q̈ (rad/s²), from the start state at `start_time`.
+  Eigen::MatrixXd reference;
   /// The best motion keeps the arm clear within every limit.
   bool escapes() const {
     return clearance > 0.0 && speed_ratio <= 1.0 && accel_ratio <= 1.0 + 1e-9 &&
            torque_ratio <= 1.0 && torque_rate_ratio <= 1.0;
   }
 };
+
+/// A search from a given state: what search_escape does from rest at q0 with the obstacles'
+/// scripted motions, and what the escape supervisor (escape_supervisor.hpp) does from the arm's
+/// measured state with the obstacles' motions extrapolated. The pointers must outlive the call.
+struct EscapeProblem {
+  const core::Model* model = nullptr;     ///< the motions' dynamics, end effector and limits
+  const core::Model* geometry = nullptr;  ///< places the scene's links (nullptr: `model`)
+  const collision::Scene* scene = nullptr;
+  int ee = -1;  ///< the end effector's link in `model` (its excursion is reported)
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
+  /// Limits (rad, rad/s, rad/s², N·m, N·m/s per joint); an empty torque or rate: unchecked.
+  Eigen::VectorXd lower, upper, velocity, acceleration, effort, torque_rate;
+  /// The state the motions start from; `a` is its acceleration, the motions' first knot
+  /// (clamped to limit_fraction of the acceleration limits).
+  Eigen::VectorXd q, v, a;
+  /// The search's first candidate and first mean, (segments + 1) × n knots (rad/s²; row 0 is
+  /// replaced by `a`); empty: `a` kept throughout.
+  Eigen::MatrixXd initial_knots;
+  double start = 0.0, end = 0.0;  ///< s: the window the motions run over
+  /// The obstacles' poses at time t (s), into a vector sized to the scene's obstacles.
+  std::function<void(double t, std::vector<Eigen::Isometry3d>& poses)> obstacle_poses;
+};
+
+/// The cross-entropy search of `problem` (start_clearance and settle unused; approaches is set
+/// and start_time and end_time are the window). The first candidate (initial_knots, or the
+/// start's acceleration kept throughout) is the search's first mean and its baseline: the
+/// result is the best candidate found, never worse than it; still_clearance is its clearance.
+/// Throws Interrupted when a signal asks the process to stop.
+EscapeResult plan_escape(const EscapeProblem& problem, const EscapeOptions& options);
 
 /// The search on `scenario`'s plant model, obstacles and limits (robot.limits: velocity,
 /// acceleration, torque rate; the URDF's positions and efforts). Requires acceleration limits

@@ -52,6 +52,9 @@ void put_limits(nlohmann::ordered_json& doc, const RunSummary& s) {
   doc["task_yield_time_s"] = s.task_yield_time_s;
   doc["limit_scaled_steps"] = s.limit_scaled_steps;
   doc["override_steps"] = s.override_steps;
+  doc["escapes"] = s.escapes;
+  doc["escape_time_s"] = s.escape_time_s;
+  doc["escape_plans"] = s.escape_plans;
 }
 
 // The posture task's parameters (issue 20), always the same keys (null when off) so that
@@ -347,6 +350,7 @@ class RunRecorder {
   const double dt_;
   RunSummary summary_;
   bool in_zone_ = false, ever_in_zone_ = false;
+  bool escaping_ = false;  // the last tick followed a planned escape
   long zone_steps_ = 0;
   double zone_entered_ = 0.0, last_exit_ = 0.0;
   std::vector<double> task_time_, task_offset_, task_error_;
@@ -380,6 +384,12 @@ const core::LinkAvoidance* RunRecorder::record(long k, double t, const ClosedLoo
   if (control.activation > 0.0) summary_.task_yield_time_s += dt_;
   if (control.limit_scale < 1.0) ++summary_.limit_scaled_steps;
   if (!control.tau_override.isZero(0.0)) ++summary_.override_steps;
+  if (loop.escaping()) {
+    if (!escaping_) ++summary_.escapes;
+    summary_.escape_time_s += dt_;
+  }
+  escaping_ = loop.escaping();
+  if (loop.escape() != nullptr) summary_.escape_plans = loop.escape()->plans();
   summary_.min_clearance_m = std::min(summary_.min_clearance_m, clearance);
   const bool near = clearance < rho0_;
   if (near) ++zone_steps_;

@@ -41,6 +41,11 @@ struct RunSummary {
   double task_yield_time_s = 0.0;               ///< s with the task yielding (safety priority)
   long limit_scaled_steps = 0;                  ///< ticks where the limits scaled avoidance
   long override_steps = 0;  ///< ticks where the joint limits overrode the task (a push, a hit)
+  /// Safety priority's planned escape (avoidance.escape): motions followed, s following them,
+  /// and motions searched (where the reactive law was predicted to touch).
+  int escapes = 0;
+  double escape_time_s = 0.0;
+  int escape_plans = 0;
   std::optional<double> min_quality;
   /// The smallest singular value of the end-effector task's Jacobian J_P over the ticks (the
   /// controller's model; positions in m per rad, rotations in rad per rad): near 0 the task

@@ -35,6 +35,7 @@ nsq_add_unit_test(app_sweep_stats_test SOURCES sweep_stats_test.cpp LIBS nsq::ap
 nsq_add_unit_test(app_batch_test SOURCES batch_test.cpp LIBS nsq::app)
 nsq_add_unit_test(app_batch_cli_test SOURCES batch_cli_test.cpp LIBS nsq::app)  # parse_csv
 nsq_add_unit_test(app_escape_search_test SOURCES escape_search_test.cpp LIBS nsq::app)
+nsq_add_unit_test(app_escape_supervisor_test SOURCES escape_supervisor_test.cpp LIBS nsq::app)
 nsq_add_unit_test(app_slurm_script_test SOURCES slurm_script_test.cpp LIBS nsq::app)
 add_dependencies(app_slurm_script_test nsq)
 add_dependencies(app_batch_cli_test nsq)

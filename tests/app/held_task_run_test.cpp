@@ -1,6 +1,8 @@
 // Each mechanism of the held task (issue 14), switched off in turn on a closed-loop run that
 // needs it: the run then breaks what the mechanism keeps (drift, a joint speed, the torque
-// rate, a position limit, a contact), and keeps it with the mechanism on.
+// rate, a position limit, a contact), and keeps it with the mechanism on. The safety yield's
+// mechanisms are shown without the planned escape (avoidance.escape), which would otherwise
+// keep clear what the yield alone lets touch (escape_supervisor_test.cpp).
 
 #include <gtest/gtest.h>
 
@@ -312,6 +314,7 @@ TEST(Priority, SafetyAvoidsTheContactStrictCannot) {
 // velocity limit; 18 and 15 touched with it, none broke one.)
 TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
   Scenario scenario = held("box_yield_room");
+  scenario.avoidance.escape.enabled = false;  // the yield alone, no planned escape behind it
   ExpectYieldingClearOf(scenario, 0.015);
   scenario.controller.priority.task_share = 1.0;
   scenario.controller.priority.yield_task_floor = 1.0;
@@ -330,6 +333,7 @@ TEST(Priority, TheTaskGivesTheYieldRoomWithinTheJointBounds) {
 // limit either way.)
 TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
   Scenario scenario = held("forearm_yield_first");
+  scenario.avoidance.escape.enabled = false;  // the yield alone, no planned escape behind it
   ExpectYieldingClearOf(scenario, 0.005);
   scenario.controller.priority.yield_task_floor = 1.0;
   scenario.controller.priority.yield_joint_bounds = false;
@@ -346,6 +350,7 @@ TEST(Priority, TheYieldTakesTheJointBoundsBeforeTheTask) {
 // the yield keeping the joint bounds itself (the default) neither does.
 TEST(Priority, TheYieldCarriedOverTheRateLimitIsNotReprojected) {
   Scenario scenario = held("crook_carry_over");
+  scenario.avoidance.escape.enabled = false;  // the yield alone, no planned escape behind it
   ASSERT_EQ(scenario.controller.priority.priority, core::Priority::kSafety);
   for (const RunSummary& s : ExpectClearWithinTheLimits(scenario))
     EXPECT_EQ(s.limit_violation_steps, 0);
@@ -360,6 +365,7 @@ TEST(Priority, TheYieldCarriedOverTheRateLimitIsNotReprojected) {
 // with almost no yield acceleration (0.05 m/s²) the sphere touches.
 TEST(Priority, TheYieldAccelerationKeepsAFastObstacleClear) {
   Scenario scenario = held("fast_front");
+  scenario.avoidance.escape.enabled = false;  // the yield alone, no planned escape behind it
   EXPECT_GT(run(scenario).contact_steps, 0);
   scenario.controller.priority.priority = core::Priority::kSafety;
   for (const RunSummary& safety : ExpectClearWithinTheLimits(scenario)) {
@@ -379,6 +385,7 @@ TEST(Priority, TheYieldAccelerationKeepsAFastObstacleClear) {
 TEST(Priority, AYieldConstraintPerElementKeepsBothCapsulesOfALinkClear) {
   const Sweep sweep = load_sweep(test::source_path("scenarios/sweeps/poses_and_links_safety.yaml"));
   Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(196), 196);
+  scenario.avoidance.escape.enabled = false;  // the yield alone, no planned escape behind it
   ASSERT_FALSE(scenario.controller.priority.per_element);
   scenario.controller.priority.yield_joint_bounds = false;
   EXPECT_GT(run(scenario, AvoidanceMode::kUnprojected).contact_steps, 0);
@@ -397,6 +404,7 @@ TEST(Priority, AYieldConstraintPerElementKeepsBothCapsulesOfALinkClear) {
 TEST(Priority, TheYieldKeepsTheJointBoundsItself) {
   const Sweep sweep = load_sweep(test::source_path("scenarios/sweeps/poses_and_links_safety.yaml"));
   Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(148), 148);
+  scenario.avoidance.escape.enabled = false;  // the yield alone, no planned escape behind it
   ASSERT_TRUE(scenario.controller.priority.yield_joint_bounds);
   for (const RunSummary& s : ExpectClearWithinTheLimits(scenario)) {
     EXPECT_GT(s.task_yield_time_s, 0.0);

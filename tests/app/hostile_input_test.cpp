@@ -218,6 +218,16 @@ TEST_F(HostileInput, GeneratedHostileScenariosFailCleanly) {
   cases.push_back({"yield_joint_bounds.yaml",
                    "avoidance: {priority: safety, yield_joint_bounds: 2}\n",
                    "avoidance.yield_joint_bounds: expected true or false"});
+  cases.push_back({"escape_horizon.yaml", "avoidance: {priority: safety, escape_horizon: 1e308}\n",
+                   "avoidance.escape_horizon: expected a horizon in [0.05, 2] (s)"});
+  cases.push_back(
+      {"escape_check.yaml",
+       "avoidance: {priority: safety, escape_horizon: 0.2, escape_check: 0.5}\n",
+       "avoidance.escape_check: expected an interval in [simulation.dt, escape_horizon]"});
+  cases.push_back({"escape_margin.yaml", "avoidance: {priority: safety, escape_margin: 0.04}\n",
+                   "avoidance.escape_margin: expected a clearance in [0, critical_distance)"});
+  cases.push_back({"escape.yaml", "avoidance: {priority: safety, escape: plan}\n",
+                   "avoidance.escape: expected true or false"});
   cases.push_back({"override_motors.yaml", "controller: {limits: {override_motors: both}}\n",
                    "controller.limits.override_motors: expected one of all, own, got 'both'"});
   cases.push_back({"directory.yaml", "", ""});
