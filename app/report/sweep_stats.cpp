@@ -82,25 +82,26 @@ const PairedMetric& paired_metric(const PairedComparison& c, int metric) {
   }
 }
 
-// The whole distribution beside the win rates: contacts, reflexes, yields, drift with and
-// without contact, and the largest limit ratios (1: at the limit).
+// The whole distribution beside the win rates: contacts, reflexes, yields, planned escapes,
+// drift with and without contact, and the largest limit ratios (1: at the limit).
 std::string limits_markdown(const std::vector<ModeAggregate>& aggregates) {
   std::string out = "\n## Drift, contacts and limits\n\n";
   out +=
-      "| mode | runs | contact | reflex | task yielded | drift without contact median / p90 / max "
+      "| mode | runs | contact | reflex | task yielded | escaped | drift without contact median / "
+      "p90 / max "
       "[mm] | drift all p90 / max [mm] | drift, task never yielded, max [mm] | speed / limit max | "
       "accel / limit max | torque rate / limit max | min task σ (J_P) min / median | runs near a "
       "singularity (σ < " +
       fixed("%.2f", kNearSingular) + ") / of them with a reflex |\n";
-  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const ModeAggregate& a : aggregates) {
     const Statistic& f = a.drift_without_contact_m;
     out += "| " + a.mode + " | " + std::to_string(a.runs - a.failed) + " | " +
            std::to_string(a.contact_runs) + " | " + std::to_string(a.reflex_runs) + " | " +
-           std::to_string(a.yield_runs) + " | " + fixed("%.3f", 1e3 * f.median) + " / " +
-           fixed("%.3f", 1e3 * f.p90) + " / " + fixed("%.3f", 1e3 * f.max) + " | " +
-           fixed("%.3f", 1e3 * a.ee_pos_drift_max_m.p90) + " / " +
-           fixed("%.3f", 1e3 * a.ee_pos_drift_max_m.max) + " | " +
+           std::to_string(a.yield_runs) + " | " + std::to_string(a.escape_runs) + " | " +
+           fixed("%.3f", 1e3 * f.median) + " / " + fixed("%.3f", 1e3 * f.p90) + " / " +
+           fixed("%.3f", 1e3 * f.max) + " | " + fixed("%.3f", 1e3 * a.ee_pos_drift_max_m.p90) +
+           " / " + fixed("%.3f", 1e3 * a.ee_pos_drift_max_m.max) + " | " +
            fixed("%.3f", 1e3 * a.drift_without_yield_m.max) + " | " +
            fixed("%.3f", a.speed_ratio.max) + " | " + fixed("%.3f", a.accel_ratio.max) + " | " +
            fixed("%.3f", a.torque_rate_ratio.max) + " | " +
@@ -132,6 +133,7 @@ std::vector<RunMetrics> metrics_from_table(const SummaryTable& table) {
       m.contact_steps = static_cast<int>(cell_number(table.cell(r, "contact_steps")).value_or(0.0));
       m.reflex = !table.cell(r, "reflex.limit").empty();
       m.yielded = cell_number(table.cell(r, "task_yield_time_s")).value_or(0.0) > 0.0;
+      m.escaped = cell_number(table.cell(r, "escapes")).value_or(0.0) > 0.0;
       m.max_joint_speed_ratio = cell_number(table.cell(r, "max_joint_speed_ratio")).value_or(0.0);
       m.max_joint_accel_ratio = cell_number(table.cell(r, "max_joint_accel_ratio")).value_or(0.0);
       m.max_torque_rate_ratio = cell_number(table.cell(r, "max_torque_rate_ratio")).value_or(0.0);
@@ -182,6 +184,7 @@ std::vector<ModeAggregate> aggregate_by_mode(const std::vector<RunMetrics>& runs
       if (run->contact_steps > 0) ++a.contact_runs;
       if (run->reflex) ++a.reflex_runs;
       if (run->yielded) ++a.yield_runs;
+      if (run->escaped) ++a.escape_runs;
       if (run->contact_steps == 0) free_drift.push_back(run->ee_pos_drift_max_m);
       if (!run->yielded) held_drift.push_back(run->ee_pos_drift_max_m);
       speed.push_back(run->max_joint_speed_ratio);
@@ -251,7 +254,7 @@ std::string aggregate_csv(const std::vector<ModeAggregate>& aggregates) {
   out +=
       ",reflex_runs,yield_runs,drift_without_contact_max,drift_without_yield_max,"
       "speed_ratio_max,accel_ratio_max,torque_rate_ratio_max,task_sigma_min,task_sigma_median,"
-      "near_singular_runs,near_singular_reflex_runs\n";
+      "near_singular_runs,near_singular_reflex_runs,escape_runs\n";
   for (const ModeAggregate& a : aggregates) {
     out += a.mode + "," + std::to_string(a.runs) + "," + std::to_string(a.failed) + "," +
            std::to_string(a.contact_runs);
@@ -271,7 +274,7 @@ std::string aggregate_csv(const std::vector<ModeAggregate>& aggregates) {
     } else {
       out += ",,,,";
     }
-    out += "\n";
+    out += "," + std::to_string(a.escape_runs) + "\n";
   }
   return out;
 }

@@ -25,6 +25,7 @@ struct RunMetrics {
   int contact_steps = 0;
   bool reflex = false;   ///< a real arm would have stopped (summary.json's `reflex`)
   bool yielded = false;  ///< the task yielded to avoidance (task_yield_time_s > 0)
+  bool escaped = false;  ///< the run followed a planned escape (escapes > 0, avoidance.escape)
   double max_joint_speed_ratio = 0.0, max_joint_accel_ratio = 0.0, max_torque_rate_ratio = 0.0;
   /// summary.json's min_task_sigma (unset in a table written before it existed)
   std::optional<double> min_task_sigma;
@@ -48,6 +49,7 @@ struct ModeAggregate {
   int contact_runs = 0;  ///< of which the obstacle touched the arm
   int reflex_runs = 0;   ///< of which a real arm would have stopped on a limit
   int yield_runs = 0;    ///< of which the task yielded (safety priority)
+  int escape_runs = 0;   ///< of which a planned escape was followed (safety priority)
   Statistic min_clearance_m, peak_force_N, force_impulse_Ns, ee_pos_drift_max_m;
   Statistic drift_without_contact_m;  ///< ee drift over the runs without contact
   Statistic drift_without_yield_m;    ///< ee drift over the runs in which the task never yielded

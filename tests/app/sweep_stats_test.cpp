@@ -132,6 +132,35 @@ TEST(SweepReports, CountTheRunsNearASingularity) {
   EXPECT_NE(old.find("| n/a | n/a |"), std::string::npos) << old;
 }
 
+// Runs that followed a planned escape (summary.csv's `escapes`) are counted per mode, in the
+// markdown beside the yields and last in aggregate.csv's row; a table without the column counts
+// none.
+TEST(SweepReports, CountTheRunsThatEscaped) {
+  SummaryTable t;
+  t.columns = {"status", "scenario", "mode", "min_clearance_m", "escapes", "task_yield_time_s"};
+  t.rows = {{"ok", "v0", "projected", "0.05", "1", "0.8"},
+            {"ok", "v1", "projected", "0.02", "0", "0.3"},
+            {"ok", "v0", "unprojected", "0.04", "0", "0"}};
+  const std::vector<RunMetrics> m = metrics_from_table(t);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_TRUE(m[0].escaped);
+  EXPECT_FALSE(m[1].escaped);
+  const std::vector<ModeAggregate> a = aggregate_by_mode(m);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].escape_runs, 1);
+  EXPECT_EQ(a[0].yield_runs, 2);
+  EXPECT_EQ(a[1].escape_runs, 0);
+  const std::string markdown =
+      sweep_markdown("hand", a, compare_paired(m, "projected", "unprojected"));
+  EXPECT_NE(markdown.find("| projected | 2 | 0 | 0 | 2 | 1 | "), std::string::npos) << markdown;
+  const std::string csv = aggregate_csv(a);
+  EXPECT_NE(csv.find(",escape_runs\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",1\nunprojected,"), std::string::npos) << csv;
+  EXPECT_FALSE(metrics_from_table(SummaryTable{{"status", "scenario", "mode"}, {{"ok", "v", "p"}}})
+                   .front()
+                   .escaped);
+}
+
 TEST(MetricsFromTable, ReadsTheSummaryColumns) {
   SummaryTable t;
   t.columns = {"status",
