@@ -44,8 +44,10 @@ class ClosedLoop {
   /// One tick at t = step() · dt: read (q, q̇) from Bullet and move the obstacles to their
   /// poses at t; forward kinematics; the scene query (cut off at ρ_0; when `sample` is set,
   /// a logged sample, it also finds every link's nearest obstacle at any distance, the time
-  /// series' clearance columns); the control law; one Bullet step. No allocation in steady
-  /// state (tests/app/tick_allocation_test.cpp).
+  /// series' clearance columns); the control law (or, under safety priority, a planned escape:
+  /// escape_supervisor.hpp); one Bullet step. No allocation in steady state
+  /// (tests/app/tick_allocation_test.cpp), but in the ticks in which the planned escape predicts
+  /// the reactive law or searches a motion.
   void tick(bool sample = false);
 
   /// Back to the scenario's initial state at t = 0 (same world, scene and controller), with

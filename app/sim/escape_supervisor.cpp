@@ -30,7 +30,8 @@ constexpr int kPredictionTicks = 2;
 constexpr double kReplanWait = 0.1;
 
 // The search online: fewer candidates than `nsq escape`'s offline search (a run waits for it),
-// the motion's knots every 75 ms of a 0.3 s horizon.
+// the motion's knots every 75 ms of the horizon, steps of 2 ms, distances every 20 ms (every step
+// for the best).
 EscapeOptions online_options(const Scenario& scenario, const core::JointLimitOptions& limits) {
   EscapeOptions options;
   options.segments =
@@ -187,8 +188,8 @@ double EscapeSupervisor::predict(double t, double end, const Eigen::VectorXd& q0
                                  const Eigen::VectorXd& v0, const core::ControllerData& control,
                                  bool stop_below_margin, Prediction* record) {
   // The prediction's period: kPredictionTicks control periods (its torque rate per period
-  // scaled to match), which halves its cost for a prediction within a millimetre of the
-  // run's own.
+  // scaled to match), which halves its cost; the prediction stays within 2 mm of the run's own
+  // (EscapePrediction test).
   const double dt = kPredictionTicks * scenario_.simulation.dt;
   const int steps = static_cast<int>(std::ceil((end - t) / dt));
   core::ControllerData data = control;  // the reactive law's own state, carried on

@@ -10,12 +10,15 @@
 // the run's own scene query and proximities. Where the least clearance of that prediction falls
 // below `margin`, it searches a motion from the arm's measured state over the same horizon and
 // the same extrapolated obstacles (plan_escape, the cross-entropy search of `nsq escape`, within
-// the controller's share of the velocity and acceleration limits, its torque limits and rate),
-// and follows it only if it keeps more clearance than the prediction and within every limit.
+// the controller's share of the velocity and acceleration limits, its torque limits and rate,
+// first tried at the reactive law's own predicted accelerations, braking to rest after the
+// horizon), and follows it only if it keeps every limit and more clearance than the reactive
+// law over the same window.
 // Following, the command is computed torque on the controller's model, τ = A (q̈_r + K_d (q̇_r −
 // q̇) + K_p (q_r − q)) + h + g, through the torque limits and rate; the reactive tick still runs
 // under it, so that its state (distance rates, τ̂_ext, the last torque) goes on, and takes over
-// from the motion's last torque at the horizon, the task still yielded where the link is near.
+// from the motion's last torque once it has come to rest (ClosedLoop then lets the task return
+// scaled to the joint acceleration bounds, without a floor).
 // This is model-predictive safety in its plainest form (a prediction of the nominal law and a
 // fallback plan, as in Wabersich & Zeilinger's predictive safety filters, "A predictive safety
 // filter for learning-based control of constrained nonlinear dynamical systems", Automatica
