@@ -1,8 +1,8 @@
 // Safety priority's planned escape (app/sim/escape_supervisor.hpp, avoidance.escape): the two
 // sweep variants where the reactive yield let an obstacle touch the arm touch without it and are
-// kept clear, within every limit, with it; the prediction it acts on is the run's own future
-// where the obstacle keeps its velocity; and where it never plans, a run is the same with it or
-// without it.
+// kept clear, within every limit, with it (one of them also with a controller model that is not
+// the plant's); the prediction it acts on is the run's own future where the obstacle keeps its
+// velocity; and where it never plans, a run is the same with it or without it.
 
 #include "app/sim/escape_supervisor.hpp"
 
@@ -13,6 +13,7 @@
 #include <limits>
 #include <vector>
 
+#include "app/files/scenario_overrides.hpp"
 #include "app/files/sweep.hpp"
 #include "app/sim/closed_loop.hpp"
 #include "app/sim/run.hpp"
@@ -69,6 +70,40 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"approach_directions_safety.yaml", 53, AvoidanceMode::kUnprojected},
                       Case{"approach_directions_safety.yaml", 53, AvoidanceMode::kProjected},
                       Case{"poses_and_links_safety.yaml", 47, AvoidanceMode::kProjected}));
+
+// The prediction, the plan and the tracking are on the controller's model; with 5 % errors in its
+// masses and inertias and a 0.5 kg payload on the plant it does not know (unknown_payload.yaml's
+// errors), variant 53 still escapes within the limits (measured: 11.3 mm clear, speed 0.91 of
+// its limit).
+TEST(Escape, KeepsClearWithAModelThatIsNotThePlants) {
+  const Sweep sweep = load_sweep(
+      test::source_path("scenarios/sweeps/approach_directions_safety.yaml"),
+      {parse_override("controller.model_error=0.05"),
+       parse_override("controller.model_error_seed=7"), parse_override("robot.payload.mass=0.5")});
+  const Scenario scenario = sweep_variant(sweep, sweep_points(sweep).at(53), 53);
+  const RunSummary s = run_scenario(scenario, AvoidanceMode::kUnprojected, {});
+  EXPECT_GT(s.min_clearance_m, 0.005);
+  EXPECT_EQ(s.contact_steps, 0);
+  EXPECT_GE(s.escapes, 1);
+  expect_within_limits(s);
+}
+
+// The supervisor only reads until it follows a motion: a run that yields, and is predicted all
+// along but never plans, is the same with it as without it.
+TEST(Escape, ARunThatNeverPlansIsTheSameWithoutIt) {
+  Scenario scenario = variant("approach_directions_safety.yaml", 2);
+  const RunSummary on = run_scenario(scenario, AvoidanceMode::kProjected, {});
+  ASSERT_GT(on.task_yield_time_s, 0.0);
+  ASSERT_EQ(on.escape_plans, 0);
+  scenario.avoidance.escape.enabled = false;
+  const RunSummary off = run_scenario(scenario, AvoidanceMode::kProjected, {});
+  EXPECT_EQ(on.min_clearance_m, off.min_clearance_m);
+  EXPECT_EQ(on.ee_pos_drift_max_m, off.ee_pos_drift_max_m);
+  EXPECT_EQ(on.peak_force_N, off.peak_force_N);
+  EXPECT_EQ(on.force_impulse_Ns, off.force_impulse_Ns);
+  EXPECT_EQ(on.task_yield_time_s, off.task_yield_time_s);
+  EXPECT_EQ(on.max_joint_accel_ratio, off.max_joint_accel_ratio);
+}
 
 // Every prediction of the reactive law made while the obstacle keeps its velocity over the
 // whole horizon, against what the run then did over the same horizon: the least clearance
