@@ -107,7 +107,7 @@ TEST(Escape, ARunThatNeverPlansIsTheSameWithoutIt) {
 
 // Every prediction of the reactive law made while the obstacle keeps its velocity over the
 // whole horizon, against what the run then did over the same horizon: the least clearance
-// within 2 mm (measured: 0.33, 1.6 and 0.14 mm; the controller's model is the plant's, the
+// within 2 mm (measured: 0.37, 1.5 and 0.19 mm; the controller's model is the plant's, the
 // prediction runs at twice the control period and without Bullet, which none of these windows
 // needs for contacts). Three approach_directions_safety variants that yield and never plan.
 class EscapePrediction : public ::testing::TestWithParam<int> {};
