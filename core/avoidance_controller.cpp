@@ -956,8 +956,8 @@ double rate_scale(const Model& model, const ControllerOptions& options, Controll
   return lo <= hi ? hi : 1.0;
 }
 
-// Clamps τ to the torque limits and the torque rate (as the FCI's rate limiter does), replaces
-// non-finite entries by 0; sets the saturation flags.
+}  // namespace
+
 void clamp_torque(const Model& model, const ControllerOptions& options, ControllerData& data,
                   double dt) {
   data.saturated = false;
@@ -982,8 +982,6 @@ void clamp_torque(const Model& model, const ControllerOptions& options, Controll
   if (non_finite) ++data.non_finite_ticks;
   data.tau_previous = data.tau;
 }
-
-}  // namespace
 
 void compute_control_at_kinematics(const Model& model, int ee, const ControllerOptions& options,
                                    ControllerData& data, const Eigen::Ref<const Eigen::VectorXd>& v,

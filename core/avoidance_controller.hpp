@@ -348,6 +348,14 @@ void compute_control(const Model& model, int ee, const ControllerOptions& option
                      const Eigen::Ref<const Eigen::VectorXd>& v,
                      const std::vector<LinkProximity>& proximities, double dt = 0.0);
 
+/// The final step of every tick: data.tau clamped to the torque limits and to the torque rate
+/// from data.tau_previous (as the FCI's rate limiter does), non-finite entries replaced by 0
+/// (counted in data.non_finite_ticks), the saturation flags set, and data.tau_previous = data.tau.
+/// For a caller that commands a torque of its own in place of the tick's (app::ClosedLoop's
+/// planned escape), with data.tau_previous the last tick's torque.
+void clamp_torque(const Model& model, const ControllerOptions& options, ControllerData& data,
+                  double dt);
+
 /// compute_control for a caller that has already run forward_kinematics(model, data.dynamics,
 /// q) at the measured q (the run loop does, to place the links for the scene query): the same
 /// tick without computing the kinematics twice.

@@ -76,6 +76,21 @@ core::LinkProximity proximity(const collision::LinkObstacleDistance& pair, bool 
 
 }  // namespace
 
+void place_links(const Scenario& scenario, const Eigen::VectorXd& q, core::Data& kinematics,
+                 core::Data& plant_kinematics, std::vector<Eigen::Isometry3d>& link_poses) {
+  const core::Model& controller = scenario.controller_model;
+  const core::Model& plant = scenario.model;
+  core::forward_kinematics(controller, kinematics, q);
+  if (scenario.controller_kinematics_differ) {
+    core::forward_kinematics(plant, plant_kinematics, q);
+    for (size_t l = 0; l < plant.links.size(); ++l)
+      link_poses[l] = core::link_pose(plant, plant_kinematics, static_cast<int>(l));
+  } else {
+    for (size_t l = 0; l < plant.links.size(); ++l)
+      link_poses[l] = core::link_pose(controller, kinematics, static_cast<int>(l));
+  }
+}
+
 double collect_proximities(const collision::SceneData& data, const std::vector<bool>& field_acts_on,
                            double rho0, std::vector<core::LinkProximity>& out) {
   out.clear();
@@ -177,16 +192,10 @@ void ClosedLoop::follow_escape(double t) {
   const Eigen::VectorXd& h_plus_g =
       core::compute_nonlinear_effects(controller_model_, d, v_, options_.gravity);
   escape_->command(t, q_, v_, d.mass_matrix, h_plus_g, control_.tau);
-  const double rate = options_.limits.torque_rate * scenario_.simulation.dt;
-  for (int i = 0; i < controller_model_.nq(); ++i) {
-    const double limit = options_.torque_limits[i];
-    double& tau = control_.tau[i];
-    tau = std::isfinite(tau) ? std::clamp(tau, -limit, limit) : tau_before_[i];
-    if (rate > 0) tau = std::clamp(tau, tau_before_[i] - rate, tau_before_[i] + rate);
-  }
+  control_.tau_previous = tau_before_;  // the rate from the last tick's command, not the tick's
+  core::clamp_torque(controller_model_, options_, control_, scenario_.simulation.dt);
   control_.activation = 1.0;  // the task let go
   control_.tau_override.setZero();
-  control_.tau_previous = control_.tau;
   // The reactive law takes over from the motion's torque, as its own yield's (not re-projected).
   control_.tau_avoidance = control_.tau - control_.tau_task - control_.tau_damping;
   control_.tau_avoidance_previous = control_.tau_avoidance;
@@ -215,16 +224,7 @@ void ClosedLoop::tick(bool sample) {
   }
   // 2–3. Kinematics of the controller's model at the measured q (computed once: the sensor
   // places the links with it and the controller goes on from it), and the scene query.
-  core::Data& kinematics = control_.dynamics;
-  core::forward_kinematics(controller_model_, kinematics, q_);
-  if (scenario_.controller_kinematics_differ) {
-    core::forward_kinematics(model_, plant_kinematics_, q_);
-    for (size_t l = 0; l < model_.links.size(); ++l)
-      link_poses_[l] = core::link_pose(model_, plant_kinematics_, static_cast<int>(l));
-  } else {
-    for (size_t l = 0; l < model_.links.size(); ++l)
-      link_poses_[l] = core::link_pose(controller_model_, kinematics, static_cast<int>(l));
-  }
+  place_links(scenario_, q_, control_.dynamics, plant_kinematics_, link_poses_);
   collision::compute_distances(*scene_, scene_data_, link_poses_, obstacle_poses_,
                                sample ? sample_query_ : query_);
   clearance_ = collect_proximities(scene_data_, field_acts_on_, options_.field.rho0, proximities_);

@@ -20,6 +20,13 @@ namespace nsq::app {
 /// Obstacle `obstacle`'s pose at time t (s): its initial pose moved by its motion.
 Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle, double t);
 
+/// The distance sensor's placement of the links at q: the controller model's forward kinematics
+/// at q into `kinematics` (the controller goes on from it), and every plant link's world pose
+/// into `link_poses`, placed with the controller's kinematics, or with the plant's (into
+/// `plant_kinematics`) where controller.urdf makes them differ.
+void place_links(const Scenario& scenario, const Eigen::VectorXd& q, core::Data& kinematics,
+                 core::Data& plant_kinematics, std::vector<Eigen::Isometry3d>& link_poses);
+
 /// The controller's proximities from a scene query (`data`): every computed pair, in pair order
 /// (link by link, obstacles in order), then every other element's (yield_only), on links the
 /// field acts on and within ρ_0, into `out`. Returns the least distance the query computed

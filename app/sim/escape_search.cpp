@@ -93,11 +93,8 @@ class Clearance {
 // reaches the bound within a few hundredths of a second and its acceleration stays continuous.
 constexpr double kSpeedGain = 20.0;
 constexpr int kSampleSteps = 5;  // steps between the best motion's trajectory samples
-// EscapeOptions::stop_at_end: the longest braking (s), the acceleration's lag while braking (s),
-// and the speed (rad/s) below which every joint is taken to be at rest.
-constexpr double kLongestStop = kEscapeLongestStop;
+// EscapeOptions::stop_at_end: the acceleration's lag while braking (s).
 constexpr double kBrakeLag = 0.02;
-constexpr double kAtRest = 1e-3;
 
 struct Candidate {
   Eigen::MatrixXd knots;  // (segments + 1) × n
@@ -135,9 +132,9 @@ class Rollout {
     const double h = options_.step;
     const double start = p.start;
     const int steps = static_cast<int>(std::ceil((p.end - start) / h));
-    // With stop_at_end, up to kLongestStop more steps of braking to rest.
+    // With stop_at_end, up to kEscapeLongestStop more of braking to rest.
     const int most =
-        steps + (options_.stop_at_end ? static_cast<int>(std::ceil(kLongestStop / h)) : 0);
+        steps + (options_.stop_at_end ? static_cast<int>(std::ceil(kEscapeLongestStop / h)) : 0);
     const double segment = (p.end - start) / options_.segments;
     Eigen::VectorXd q = p.q, v = p.v, a(n), tau_last;
     int last = most;  // the last step simulated
@@ -211,7 +208,7 @@ class Rollout {
           row[1 + 2 * n] = clearance;
         }
       }
-      if (options_.stop_at_end && k >= steps && v.cwiseAbs().maxCoeff() < kAtRest) {
+      if (options_.stop_at_end && k >= steps && v.cwiseAbs().maxCoeff() < kEscapeAtRest) {
         last = k;
         break;
       }

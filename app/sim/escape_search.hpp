@@ -66,6 +66,9 @@ struct EscapeOptions {
 
 /// s: the longest an EscapeOptions::stop_at_end motion brakes after its window.
 inline constexpr double kEscapeLongestStop = 0.6;
+/// rad/s: a joint slower than this is taken to be at rest (a braked motion's end; a prediction
+/// of the escape supervisor that has come to rest).
+inline constexpr double kEscapeAtRest = 1e-3;
 
 /// Per metre of end-effector excursion, what a hold_margin search gives up in clearance.
 inline constexpr double kHoldWeight = 0.05;

@@ -21,9 +21,8 @@ constexpr double kGain = 0.001;
 // arm's own motion (the model's error, the reactive law's response to what it did not foresee).
 constexpr double kClosingSpeed = 0.5;
 // A prediction ends early where nothing moves any more: every obstacle slower than kStill
-// (m/s) and every joint slower than kAtRest (rad/s) and accelerating less than kSteady (rad/s²).
+// (m/s) and every joint slower than kEscapeAtRest and accelerating less than kSteady (rad/s²).
 constexpr double kStill = 1e-4;
-constexpr double kAtRest = 1e-3;
 constexpr double kSteady = 1e-2;
 constexpr int kPredictionTicks = 2;
 // s: after a motion not followed, the least time before the next search (the predictions go on).
@@ -63,6 +62,7 @@ EscapeSupervisor::EscapeSupervisor(const Scenario& scenario, const core::Control
       ee_(scenario.controller_model.link_index(scenario.robot.ee)),
       scene_data_(scene),
       dynamics_(scenario.controller_model),
+      plant_kinematics_(scenario.model),
       link_poses_(scenario.model.links.size()),
       poses_(scenario.obstacles.size()),
       seen_(scenario.obstacles.size()),
@@ -193,9 +193,8 @@ double EscapeSupervisor::predict(double t, double end, const Eigen::VectorXd& q0
   const double dt = kPredictionTicks * scenario_.simulation.dt;
   const int steps = static_cast<int>(std::ceil((end - t) / dt));
   core::ControllerData data = control;  // the reactive law's own state, carried on
-  core::ControllerOptions options = options_;
+  const core::ControllerOptions& options = options_;
   Eigen::VectorXd q = q0, v = v0, qdd(model_.nq());
-  core::Data plant(scenario_.model);  // places the links where the kinematics differ
   double least = std::numeric_limits<double>::infinity();
   bool still = true;  // no obstacle moves: an arm come to rest stays there
   for (const Eigen::Vector3d& velocity : velocity_)
@@ -203,12 +202,7 @@ double EscapeSupervisor::predict(double t, double end, const Eigen::VectorXd& q0
   if (record != nullptr) record->step = dt;
   for (int k = 0; k < steps; ++k) {
     const double time = t + k * dt;
-    core::forward_kinematics(model_, data.dynamics, q);
-    const core::Model& geometry = scenario_.controller_kinematics_differ ? scenario_.model : model_;
-    core::Data& placed = scenario_.controller_kinematics_differ ? plant : data.dynamics;
-    if (scenario_.controller_kinematics_differ) core::forward_kinematics(geometry, placed, q);
-    for (size_t l = 0; l < link_poses_.size(); ++l)
-      link_poses_[l] = core::link_pose(geometry, placed, static_cast<int>(l));
+    place_links(scenario_, q, data.dynamics, plant_kinematics_, link_poses_);
     obstacles_at(time, poses_);
     collision::compute_distances(scene_, scene_data_, link_poses_, poses_, query_);
     const double clearance =
@@ -226,7 +220,7 @@ double EscapeSupervisor::predict(double t, double end, const Eigen::VectorXd& q0
     }
     v += qdd * dt;
     q += v * dt;
-    if (record == nullptr && still && v.cwiseAbs().maxCoeff() < kAtRest &&
+    if (record == nullptr && still && v.cwiseAbs().maxCoeff() < kEscapeAtRest &&
         qdd.cwiseAbs().maxCoeff() < kSteady)
       break;
   }

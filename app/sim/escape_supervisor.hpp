@@ -98,6 +98,7 @@ class EscapeSupervisor {
   int ee_ = -1;
   collision::SceneData scene_data_;
   core::Data dynamics_;
+  core::Data plant_kinematics_;  // places the links where controller.urdf's kinematics differ
   std::vector<Eigen::Isometry3d> link_poses_, poses_;
   std::vector<core::LinkProximity> proximities_;
   // The obstacles as last seen: their poses at seen_time_ and their velocities.
